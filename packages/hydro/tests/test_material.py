@@ -68,6 +68,10 @@ BAD_MATERIALS = [
     ({"porosity": PAlpha(**{**PA, "rho_p": 2.771})}, "porosity.rho_p"),  # ρ_p = ρ0
     ({"porosity": PAlpha(**{**PA, "rho_p": 3.0})}, "porosity.rho_p"),
     ({"porosity": PAlpha(**{**PA, "ce": 5.3e5})}, "porosity.ce"),  # ce > cs
+    ({"tension_limit": 1.0e8}, "tension_limit"),  # a tension limit is a pressure ≤ 0
+    ({"tension_limit": math.inf}, "tension_limit"),
+    ({"tension_limit": math.nan}, "tension_limit"),
+    ({"tension_limit": "none"}, "tension_limit"),  # the scene's "none" is −inf on a Material
 ]
 
 
@@ -77,6 +81,13 @@ def test_material_cross_constraints_name_dotted_field(extra, field):
         Material("aluminum", MieGruneisen(**MG), **extra)
     assert info.value.field == field
     assert field in str(info.value)
+
+
+def test_material_tension_limit_is_a_float_pressure_at_most_zero():
+    assert Material("aluminum", MieGruneisen(**MG)).tension_limit is None
+    assert Material("aluminum", MieGruneisen(**MG), tension_limit=-5).tension_limit == -5.0
+    assert isinstance(Material("a", MieGruneisen(**MG), tension_limit=-5).tension_limit, float)
+    assert Material("a", MieGruneisen(**MG), tension_limit=-math.inf).tension_limit == -math.inf
 
 
 def test_material_needs_solid_for_porosity_and_strength():

@@ -146,3 +146,49 @@ def test_invalid_toml_file_names_the_file(tmp_path):
     path.write_text("[grid\nnr = 3\n")
     with pytest.raises(SceneError, match=r"broken\.toml"):
         load_scene(path)
+
+
+# ---- materials.NAME.tension_limit -----------------------------------------------------------
+
+
+def test_tension_limit_is_parsed_overridable_and_defaults_to_none():
+    import math
+
+    from hydro.solver.tension import default_tension_limit, tension_limit
+
+    plain = load_scene("flyer_plate")
+    assert plain.materials["steel"].tension_limit is None
+    steel = plain.materials["steel"]
+    assert tension_limit(steel) == default_tension_limit(steel)
+    scene = load_scene("flyer_plate", {"materials.steel.tension_limit": -5.0e8,
+                                       "materials.aluminum.tension_limit": "none"})
+    assert scene.materials["steel"].tension_limit == -5.0e8
+    assert tension_limit(scene.materials["steel"]) == -5.0e8
+    assert scene.materials["aluminum"].tension_limit == -math.inf
+    assert tension_limit(scene.materials["aluminum"]) == -math.inf
+    assert load_scene("flyer_plate", {"materials.steel.tension_limit": 0}).materials[
+        "steel"].tension_limit == 0.0  # P_min = 0: no tension at all, legal
+
+
+def test_tension_limit_given_in_toml_text_round_trips(tmp_path):
+    text = builtin_scene_text("flyer_plate").replace(
+        "[materials.steel]", '[materials.steel]\ntension_limit = -5.0e8', 1)
+    assert "tension_limit = -5.0e8" in text
+    path = tmp_path / "with_limit.toml"
+    path.write_text(text)
+    scene = load_scene(path, {"materials.aluminum.tension_limit": "none"})
+    again_path = tmp_path / "resolved.toml"
+    again_path.write_text(scene.toml)
+    again = load_scene(again_path)
+    assert again.toml == scene.toml
+    assert again.materials == scene.materials
+    assert again.materials["steel"].tension_limit == -5.0e8
+
+
+@pytest.mark.parametrize("value", [5.0e8, 1, "strong", True, [-1.0]])
+def test_bad_tension_limit_names_the_key(value):
+    with pytest.raises(SceneError) as info:
+        load_scene("flyer_plate", {"materials.aluminum.tension_limit": value})
+    assert info.value.key == "materials.aluminum.tension_limit"
+    assert info.value.value == value
+    assert "pressure ≤ 0" in info.value.reason

@@ -112,7 +112,7 @@ def physics_used(scene: Scene, sim: Simulation) -> list[str]:
 
 def _material_physics(scene: Scene, used: list[str]) -> list[str]:
     """P–α, strength and tension-cutoff entries of the `physics` attribute (multi-material path)."""
-    from hydro.solver.tension import default_tension_limit
+    from hydro.solver.tension import tension_limit
 
     entries = []
     for name in used:
@@ -121,7 +121,7 @@ def _material_physics(scene: Scene, used: list[str]) -> list[str]:
             entries.append(f"P-alpha porosity ({name})")
         if material.strength is not None:
             entries.append(f"von Mises elastic-perfectly-plastic strength ({name})")
-        limit = default_tension_limit(material)
+        limit = tension_limit(material)
         if math.isfinite(limit):
             entries.append(f"tension cutoff {limit:.3g} dyne/cm^2 ({name})")
     if scene.gauges:

@@ -1,6 +1,8 @@
 """`Material`: one named material of a scene, cross-validated, with its packed arrays.
 
-A material is an EoS plus optional P–α porosity and optional von Mises strength. Porosity and
+A material is an EoS plus optional P–α porosity and optional von Mises strength, and an optional
+tension limit P_min (dyne/cm², ≤ 0; −inf for no cutoff; None: the solver's default,
+`hydro.solver.tension.default_tension_limit`). Porosity and
 strength need a solid reference state (ρ0, cs), so they require the Mie–Grüneisen EoS. The
 cross-constraints ρ_p < ρ0 and ce ≤ cs are checked here and reported with dotted fields
 (``"porosity.rho_p"``, ``"porosity.ce"``). ce = cs is legal (no elastic pore collapse).
@@ -9,7 +11,9 @@ Initial state (DESIGN): P = 0, E = 0 at the reference density; the porous materi
 ρ_p with α = α0 = ρ0/ρ_p, so its solid is at ρ0.
 """
 
+import math
 from dataclasses import dataclass
+from numbers import Real
 
 import numpy as np
 
@@ -28,12 +32,14 @@ _EOS_TYPES = (IdealGas, StiffenedGas, MieGruneisen)
 
 @dataclass(frozen=True)
 class Material:
-    """A named material: `eos`, optional `porosity` (`PAlpha`), optional `strength` (`VonMises`)."""
+    """A named material: `eos`, optional `porosity` (`PAlpha`), optional `strength` (`VonMises`),
+    optional `tension_limit` (dyne/cm², ≤ 0, −inf: no cutoff; None: the solver's default)."""
 
     name: str
     eos: IdealGas | StiffenedGas | MieGruneisen
     porosity: PAlpha | None = None
     strength: VonMises | None = None
+    tension_limit: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -47,6 +53,17 @@ class Material:
                 raise ParameterError("strength", self.strength, "must be a VonMises object")
             if not isinstance(self.eos, MieGruneisen):
                 raise ParameterError("strength", self.strength.model, _NEEDS_SOLID)
+        if self.tension_limit is not None:
+            self._check_tension_limit()
+
+    def _check_tension_limit(self) -> None:
+        p_min = self.tension_limit
+        if isinstance(p_min, bool) or not isinstance(p_min, Real) or math.isnan(p_min):
+            raise ParameterError("tension_limit", p_min, 'must be a number ≤ 0 or "none"')
+        if p_min > 0.0:
+            raise ParameterError("tension_limit", p_min,
+                                 "a tension limit is a pressure ≤ 0 (dyne/cm²)")
+        object.__setattr__(self, "tension_limit", float(p_min))
 
     def _check_porosity(self) -> None:
         por = self.porosity

@@ -60,6 +60,22 @@ def number(
     return value
 
 
+def tension_limit(parent: Mapping[str, Any], key_path: str) -> float | None:
+    """`tension_limit` of a material table (dyne/cm²): None if absent, −inf for "none" or
+    -inf (no cutoff), else a number ≤ 0 (a tension limit is a pressure, never positive)."""
+    where = f"{key_path}.tension_limit"
+    if "tension_limit" not in parent:
+        return None
+    value = parent["tension_limit"]
+    if value == "none" or (isinstance(value, float) and value == -math.inf):
+        return -math.inf
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
+        raise SceneError(where, value, 'must be a pressure ≤ 0 (dyne/cm²) or "none"')
+    if value > 0.0:
+        raise SceneError(where, value, "a tension limit is a pressure ≤ 0 (dyne/cm²)")
+    return float(value)
+
+
 def integer(
     parent: Mapping[str, Any], key: str, path: str, default: Any = MISSING, minimum: int = 1
 ) -> int:

@@ -161,7 +161,7 @@ def _materials(raw: dict) -> dict[str, mat.Material]:
         path = f"materials.{name}"
         if not isinstance(table, Mapping):
             raise SceneError(path, table, "must be a table")
-        checks.reject_unknown(table, ("eos", "porosity", "strength"), path)
+        checks.reject_unknown(table, ("eos", "porosity", "strength", "tension_limit"), path)
         eos = _model(checks.table(table, "eos", path), f"{path}.eos", mat.EOS_MODELS)
         porosity = strength = None
         if "porosity" in table:
@@ -173,7 +173,8 @@ def _materials(raw: dict) -> dict[str, mat.Material]:
                 checks.table(table, "strength", path), f"{path}.strength", mat.STRENGTH_MODELS
             )
         try:
-            materials[name] = mat.Material(name=name, eos=eos, porosity=porosity, strength=strength)
+            materials[name] = mat.Material(name=name, eos=eos, porosity=porosity, strength=strength,
+                                           tension_limit=checks.tension_limit(table, path))
         except mat.ParameterError as error:
             raise SceneError(f"{path}.{error.field}", error.value, error.reason) from error
     return materials

@@ -2,12 +2,15 @@
 
 A scene whose regions use one material without porosity or strength and cover the grid runs
 `driver.Simulation`, which has no interface code at all; anything else (several materials,
-void, a P–α porous material, whose α only the multi-material state carries, or a material
-with von Mises strength, whose deviator lives beside it in `strength`) runs
+void, a P–α porous material, whose α only the multi-material state carries, a material
+with von Mises strength, whose deviator lives beside it in `strength`, or a material whose
+scene sets a finite `tension_limit`, whose cutoff opens void) runs
 `multi.MultiMaterialSimulation`. Capabilities still missing raise `UnsupportedSceneError`.
 """
 
 from __future__ import annotations
+
+import math
 
 from hydro.scene import Scene, SceneError
 from hydro.solver import initial
@@ -18,13 +21,16 @@ from hydro.solver.support import single_material
 
 
 def needs_multi_material(scene: Scene) -> bool:
-    """True if the regions use more than one material, a porous one or one with strength, or
-    leave any cell partly void."""
+    """True if the regions use more than one material, a porous one, one with strength or one
+    with a finite scene-set tension limit, or leave any cell partly void."""
     used = {region.material for region in scene.regions}
     if len(used) > 1 or any(scene.materials[name].porosity is not None for name in used):
         return True
     if any(scene.materials[name].strength is not None for name in used):
         return True  # the deviatoric stress lives beside the per-material state (`strength`)
+    limits = [scene.materials[name].tension_limit for name in used]
+    if any(p_min is not None and math.isfinite(p_min) for p_min in limits):
+        return True  # a scene-set tension cutoff opens void, which only `multi` carries
     void = 1.0 - initial.region_fractions(scene, allow_void=True).sum(axis=0)
     return bool(void.max() > initial.VOID_TOLERANCE)
 

@@ -10,7 +10,10 @@ grows with the cell while it keeps expanding and closes first when it is compres
 (`mixed_lagrange`), so a spall opens and can close again. Free surfaces and rarefactions
 behind a flyer stay at P ≥ P_min instead of pulling with arbitrary tension.
 
-Default limits (`default_tension_limit`), dyne/cm²:
+A scene sets a material's limit with `tension_limit` in its table (`[materials.NAME]
+tension_limit = -5.0e8`, dyne/cm² ≤ 0; `"none"`: no cutoff), carried on `Material.tension_limit`;
+without it the material gets its default (`tension_limit`). Default limits
+(`default_tension_limit`), dyne/cm²:
 
 * a solid (Mie–Grüneisen, no porosity): P_min = −`SOLID_TENSION_FRACTION` K0, K0 = ρ0 cs²
   (1% of K0: −1.6e10 for the paper's 4130 steel, −7.5e9 for 2024 aluminium, the order of
@@ -27,7 +30,8 @@ Default limits (`default_tension_limit`), dyne/cm²:
 * the gases: no cutoff (an ideal gas has P ≥ 0; a stiffened gas keeps its −p_inf floor).
 
 Only the multi-material path applies it (it needs a void phase to open into); a scene of one
-material filling the grid (`driver.Simulation`) has no cutoff.
+material filling the grid (`driver.Simulation`) has no cutoff unless its material sets a finite
+`tension_limit`, which sends it to the multi-material path (`select.needs_multi_material`).
 """
 
 import math
@@ -56,6 +60,14 @@ def default_tension_limit(material: Material) -> float:
     if isinstance(material.eos, MieGruneisen):
         return -SOLID_TENSION_FRACTION * material.eos.rho0 * material.eos.cs ** 2
     return -math.inf
+
+
+def tension_limit(material: Material) -> float:
+    """P_min of `material` (dyne/cm², ≤ 0; −inf for no cutoff): its scene's `tension_limit`
+    where given, else `default_tension_limit`."""
+    if material.tension_limit is not None:
+        return float(material.tension_limit)
+    return default_tension_limit(material)
 
 
 @njit(cache=True, error_model="numpy")
@@ -130,4 +142,4 @@ def tension_cutoff(eos_id, ep, pp, porous, p_min, frac, frac_void, rho, ener, al
 
 def tension_limits(materials: list[Material]) -> np.ndarray:
     """P_min of each material (dyne/cm²), in order; −inf where there is no cutoff."""
-    return np.array([default_tension_limit(m) for m in materials], dtype=np.float64)
+    return np.array([tension_limit(m) for m in materials], dtype=np.float64)
