@@ -192,3 +192,34 @@ def test_bad_tension_limit_names_the_key(value):
     assert info.value.key == "materials.aluminum.tension_limit"
     assert info.value.value == value
     assert "pressure ≤ 0" in info.value.reason
+
+
+# ---- [solver] remap_order -------------------------------------------------------------------
+
+
+def test_remap_order_defaults_to_two_and_round_trips(tmp_path):
+    from hydro.scene import SolverOptions
+
+    assert load_scene("sod_z").solver == SolverOptions(remap_order=2)
+    scene = load_scene("sod_z", {"solver.remap_order": 1})
+    assert scene.solver.remap_order == 1 and scene.solver.slope_factor == 0.0
+    assert "[solver]\nremap_order = 1" in scene.toml
+    path = tmp_path / "first_order.toml"
+    path.write_text(scene.toml)
+    again = load_scene(path)
+    assert again.toml == scene.toml and again.solver == scene.solver
+
+
+@pytest.mark.parametrize("value", [0, 3, 2.0, "2", True, [1]])
+def test_bad_remap_order_names_the_key(value):
+    with pytest.raises(SceneError) as info:
+        load_scene("sod_z", {"solver.remap_order": value})
+    assert info.value.key == "solver.remap_order"
+    assert info.value.value == value
+    assert "1 (donor cell" in info.value.reason
+
+
+def test_unknown_solver_key_names_the_key():
+    with pytest.raises(SceneError) as info:
+        load_scene("sod_z", {"solver.limiter": "minmod"})
+    assert info.value.key == "solver.limiter"

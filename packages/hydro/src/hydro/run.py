@@ -62,6 +62,7 @@ def run(scene: Scene, progress: bool = False) -> xr.Dataset:
         "wall_seconds": float(_time.perf_counter() - start),
         "smallest_dt": float(sim.stats.dt_min if sim.stats.steps else 0.0),
         "physics": ", ".join(physics_used(scene, sim)),
+        "remap_order": int(scene.solver.remap_order),
         "geometry": scene.grid.geometry,
         "totals_measure": "per cm of depth" if scene.grid.geometry == "planar"
         else "over the full 2 pi",
@@ -105,7 +106,8 @@ def physics_used(scene: Scene, sim: Simulation) -> list[str]:
         *cells,
         f"artificial viscosity (quadratic {L.Q_QUADRATIC:g}, linear {L.Q_LINEAR:g}, "
         "Christensen limiter)",
-        "split van Leer remap",
+        "split van Leer remap (second order)" if scene.solver.remap_order == 2
+        else "split donor-cell remap (first order)",
         f"{scene.grid.geometry} geometry",
     ]
 

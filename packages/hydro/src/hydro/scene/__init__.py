@@ -11,6 +11,7 @@ from hydro.scene.model import (
     Output,
     Region,
     Scene,
+    SolverOptions,
     TimeControl,
 )
 
@@ -24,6 +25,7 @@ __all__ = [
     "Region",
     "Scene",
     "SceneError",
+    "SolverOptions",
     "TimeControl",
     "load_scene",
     "scene_from_document",

@@ -17,6 +17,7 @@ from hydro.scene.model import (
     BOUNDARY_KINDS,
     BOUNDARY_SIDES,
     OPTIONAL_FIELDS,
+    REMAP_ORDERS,
     Boundaries,
     Boundary,
     Grid,
@@ -24,6 +25,7 @@ from hydro.scene.model import (
     Output,
     Region,
     Scene,
+    SolverOptions,
     TimeControl,
 )
 from hydro.scene.overrides import apply_overrides
@@ -40,6 +42,7 @@ TOP_LEVEL_KEYS = (
     "boundaries",
     "output",
     "gauges",
+    "solver",
 )
 REGION_KEYS = tuple(f.name for f in dataclasses.fields(Region))
 STATE_KEYS = ("pressure", "specific_energy", "temperature")
@@ -83,6 +86,7 @@ def scene_from_document(document: Mapping[str, Any], default_name: str = "scene"
     boundaries = _boundaries(checks.table(document, "boundaries", "", default={}), grid, materials)
     output = _output(checks.table(document, "output", "", default={}))
     gauges = parse_gauges(document.get("gauges"), grid, materials)
+    solver = _solver(checks.table(document, "solver", "", default={}))
     return Scene(
         name=checks.string(document, "name", "", default=default_name),
         description=checks.string(document, "description", "", default=""),
@@ -93,6 +97,7 @@ def scene_from_document(document: Mapping[str, Any], default_name: str = "scene"
         boundaries=boundaries,
         output=output,
         gauges=gauges,
+        solver=solver,
         toml=dumps(document),
     )
 
@@ -270,6 +275,15 @@ def _boundaries(raw: dict, grid: Grid, materials: dict[str, mat.Material]) -> Bo
     defaults = {"r_min": axis_default, "r_max": "outflow", "z_min": "outflow", "z_max": "outflow"}
     sides = {s: _boundary(raw.get(s, defaults[s]), s, grid, materials) for s in BOUNDARY_SIDES}
     return Boundaries(**sides)
+
+
+def _solver(raw: dict) -> SolverOptions:
+    checks.reject_unknown(raw, ("remap_order",), "solver")
+    order = raw.get("remap_order", 2)
+    if isinstance(order, bool) or not isinstance(order, int) or order not in REMAP_ORDERS:
+        raise SceneError("solver.remap_order", order,
+                         "must be 1 (donor cell, first order) or 2 (van Leer, second order)")
+    return SolverOptions(remap_order=int(order))
 
 
 def _output(raw: dict) -> Output:

@@ -128,6 +128,27 @@ class Output:
     gauge_every: int = 1
 
 
+#: `[solver] remap_order` values: 1 donor cell (first order), 2 van Leer (second order)
+REMAP_ORDERS = (1, 2)
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Numerical switches of the solver (`[solver]` table).
+
+    `remap_order`: 2 (default) gives every remap face value the van Leer limited slope
+    (`hydro.solver.remap`), 1 drops the slope term, leaving the donor cell's value (first
+    order; for the accuracy benchmark's first- against second-order comparison).
+    """
+
+    remap_order: int = 2
+
+    @property
+    def slope_factor(self) -> float:
+        """Factor on the limited slope term of every remap face value: 1.0 or 0.0."""
+        return 1.0 if self.remap_order == 2 else 0.0
+
+
 GaugeKind = Literal["point", "surface"]
 GAUGE_KINDS = ("point", "surface")
 GAUGE_FACINGS = ("+z", "-z")
@@ -171,6 +192,7 @@ class Scene:
     output: Output
     description: str = ""
     gauges: tuple[Gauge, ...] = ()
+    solver: SolverOptions = field(default_factory=SolverOptions)
     toml: str = field(default="", repr=False)
 
     @property

@@ -16,6 +16,8 @@ cm/s; with α by donor cell and ρ by van Leer, each sweep put a round-off-sized
 that the stiff solid turned into pressure, and the noise grew ahead of the precursor (to
 ±5e8 dyne/cm² at 2,000 steps). A limited ρ_s stays smooth where ρ_s is smooth.
 
+`slope` (0 for `[solver] remap_order = 1`, `remap` module doc) drops the ρ_s slope term.
+
 α is clipped to [1, α0] after the sweep (the ratio of two separately limited fluxes can leave
 the range by round-off-sized amounts). A material absent after the sweep gets α0. A residue
 merged into another material (`mixed_remap._merge_residues`, ≤ 1e-12 of a cell) brings its
@@ -29,17 +31,19 @@ from hydro.solver.remap import van_leer
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _face(f, vol_m, mass_m, m, own_u, own_d, own_w, a_u, a_d, a_w, r_u, r_d, r_w, pre_d):
+def _face(f, vol_m, mass_m, m, own_u, own_d, own_w, a_u, a_d, a_w, r_u, r_d, r_w, pre_d,
+          slope):
     """α-mass (g) through one face: van Leer ρ_s (pure run of m) or mass flux × donor α."""
     if own_u == m and own_d == m and own_w == m:
         s_u, s_d, s_w = a_u * r_u, a_d * r_d, a_w * r_w
         sigma = abs(f) / pre_d
-        return vol_m * (s_d + 0.5 * (1.0 - sigma) * van_leer(s_d - s_u, s_w - s_d))
+        return vol_m * (s_d + 0.5 * slope * (1.0 - sigma) * van_leer(s_d - s_u, s_w - s_d))
     return mass_m * a_d
 
 
 @njit(cache=True, error_model="numpy")
-def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, owner, pre_vol, m, aflux, nr, nz):
+def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, owner, pre_vol, m, aflux, nr, nz,
+                   slope=1.0):
     """α-mass (g) of material m through the r-faces of the interior rows (module doc)."""
     for i_k in range(nz):
         k = NG + i_k
@@ -50,16 +54,17 @@ def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, owner, pre_vol, m, aflu
                 aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k, j - 2],
                                     owner[k, j - 1], owner[k, j], alpha[k, j - 2],
                                     alpha[k, j - 1], alpha[k, j], rho[k, j - 2], rho[k, j - 1],
-                                    rho[k, j], pre_vol[k, j - 1])
+                                    rho[k, j], pre_vol[k, j - 1], slope)
             else:
                 aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k, j + 1],
                                     owner[k, j], owner[k, j - 1], alpha[k, j + 1], alpha[k, j],
                                     alpha[k, j - 1], rho[k, j + 1], rho[k, j], rho[k, j - 1],
-                                    pre_vol[k, j])
+                                    pre_vol[k, j], slope)
 
 
 @njit(cache=True, error_model="numpy")
-def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, owner, pre_vol, m, aflux, nr, nz):
+def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, owner, pre_vol, m, aflux, nr, nz,
+                   slope=1.0):
     """As `alpha_fluxes_r` through the z-faces of the interior columns."""
     for i_k in range(nz + 1):
         k = NG + i_k
@@ -70,12 +75,12 @@ def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, owner, pre_vol, m, aflu
                 aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k - 2, j],
                                     owner[k - 1, j], owner[k, j], alpha[k - 2, j],
                                     alpha[k - 1, j], alpha[k, j], rho[k - 2, j], rho[k - 1, j],
-                                    rho[k, j], pre_vol[k - 1, j])
+                                    rho[k, j], pre_vol[k - 1, j], slope)
             else:
                 aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k + 1, j],
                                     owner[k, j], owner[k - 1, j], alpha[k + 1, j], alpha[k, j],
                                     alpha[k - 1, j], rho[k + 1, j], rho[k, j], rho[k - 1, j],
-                                    pre_vol[k, j])
+                                    pre_vol[k, j], slope)
 
 
 @njit(cache=True, error_model="numpy")

@@ -68,6 +68,8 @@ class Simulation:
         self.bc = np.array([_BC_IDS[s.kind] for s in (b.r_min, b.r_max, b.z_min, b.z_max)],
                            dtype=np.int64)
         self.cfl = scene.time.cfl
+        #: factor on the remap's limited slopes: 1.0 van Leer, 0.0 donor cell (`[solver]`)
+        self.slope = scene.solver.slope_factor
         self.max_steps = scene.time.max_steps
         self.stats = RunStats()
         self._cell = np.zeros(2, dtype=np.int64)
@@ -141,7 +143,7 @@ class Simulation:
         bnd.halo_cells(s.energy1, nr, nz, bc)
         if along_r:
             cell_fluxes_r(s.vol_flux_r, s.density1, s.energy1, s.pre_vol, s.mass_flux_r,
-                          s.energy_flux_r, nr)
+                          s.energy_flux_r, nr, self.slope)
             diag.boundary_advection_r(s.mass_flux_r, s.energy_flux_r, s.vel_r1, s.vel_z1, nr,
                                       nz, self.stats.boundary)
             cell_update_r(s.density1, s.energy1, s.pre_vol, s.post_vol, s.mass_flux_r,
@@ -152,10 +154,10 @@ class Simulation:
                           s.node_mass_post, nr, nz)
             for vel in (s.vel_r1, s.vel_z1):
                 advect_velocity_r(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz)
+                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
         else:
             cell_fluxes_z(s.vol_flux_z, s.density1, s.energy1, s.pre_vol, s.mass_flux_z,
-                          s.energy_flux_z, nz)
+                          s.energy_flux_z, nz, self.slope)
             diag.boundary_advection_z(s.mass_flux_z, s.energy_flux_z, s.vel_r1, s.vel_z1, nr,
                                       nz, self.stats.boundary)
             cell_update_z(s.density1, s.energy1, s.pre_vol, s.post_vol, s.mass_flux_z,
@@ -166,7 +168,7 @@ class Simulation:
                           s.node_mass_post, nr, nz)
             for vel in (s.vel_r1, s.vel_z1):
                 advect_velocity_z(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz)
+                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_nonnegative(s.ke_lost, s.density1, s.post_vol, s.energy1, nr,
                                                nz)

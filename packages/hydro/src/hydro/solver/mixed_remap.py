@@ -10,7 +10,8 @@ so that Σφ = 1 and no phase leaves more than it has (0 ≤ σ φ_p ≤ f_p). A
 the volume F φ_m, the mass F φ_m ρ_m and the energy (mass) E_m of the donor. Where the donor
 and its two neighbours along the sweep are all of material m the single-material van Leer
 face values are used instead (`remap._face_fluxes`), so pure regions keep second order; in
-mixed cells the donor values keep each material's density and energy bounded.
+mixed cells the donor values keep each material's density and energy bounded. `slope` (0 for
+`[solver] remap_order = 1`, `remap` module doc) turns the pure-run slopes off too.
 
 Mass and energy fluxes are face-based, so each material's mass is conserved to round-off.
 A material whose volume in a cell falls below `FRAC_DROP` (1e-12) of the cell — the round-off
@@ -71,20 +72,20 @@ def _face(flux, frac, rho, ener, pre_vol, la, lb, ld, owner, n, ku, ju, kd, jd, 
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _pure_flux(f, m, o_u, o_d, o_w, r_u, r_d, r_w, e_u, e_d, e_w, vol_d):
+def _pure_flux(f, m, o_u, o_d, o_w, r_u, r_d, r_w, e_u, e_d, e_w, vol_d, slope):
     """(volume, mass, energy) of material m through a face whose donor (owner o_d) it fills;
     zeros if it does not. Van Leer face values when upwind and downwind cells are m too."""
     if o_d != m:
         return 0.0, 0.0, 0.0
     if o_u == m and o_w == m:
-        mass, energy = _face_fluxes(f, r_u, r_d, r_w, e_u, e_d, e_w, vol_d)
+        mass, energy = _face_fluxes(f, r_u, r_d, r_w, e_u, e_d, e_w, vol_d, slope)
         return f, mass, energy
     mass = f * r_d
     return f, mass, mass * e_d
 
 
 @njit(cache=True, error_model="numpy")
-def _pure_pass_r(vol_flux_r, r, e, pre_vol, owner, m, vf, mf, ef, nr):
+def _pure_pass_r(vol_flux_r, r, e, pre_vol, owner, m, vf, mf, ef, nr, slope):
     """Material m's fluxes through every r-face from pure donors (both donor choices are
     evaluated with fixed offsets and the flux sign picks one)."""
     for k in range(1, owner.shape[0] - 1):
@@ -93,10 +94,10 @@ def _pure_pass_r(vol_flux_r, r, e, pre_vol, owner, m, vf, mf, ef, nr):
             f = vol_flux_r[k, j]
             vp, mp, ep = _pure_flux(f, m, owner[k, j - 2], owner[k, j - 1], owner[k, j],
                                     r[k, j - 2], r[k, j - 1], r[k, j], e[k, j - 2],
-                                    e[k, j - 1], e[k, j], pre_vol[k, j - 1])
+                                    e[k, j - 1], e[k, j], pre_vol[k, j - 1], slope)
             vn, mn, en = _pure_flux(f, m, owner[k, j + 1], owner[k, j], owner[k, j - 1],
                                     r[k, j + 1], r[k, j], r[k, j - 1], e[k, j + 1], e[k, j],
-                                    e[k, j - 1], pre_vol[k, j])
+                                    e[k, j - 1], pre_vol[k, j], slope)
             pos = f > 0.0
             vf[k, j] = vp if pos else vn
             mf[k, j] = mp if pos else mn
@@ -104,7 +105,7 @@ def _pure_pass_r(vol_flux_r, r, e, pre_vol, owner, m, vf, mf, ef, nr):
 
 
 @njit(cache=True, error_model="numpy")
-def _pure_pass_z(vol_flux_z, r, e, pre_vol, owner, m, vf, mf, ef, nz):
+def _pure_pass_z(vol_flux_z, r, e, pre_vol, owner, m, vf, mf, ef, nz, slope):
     """As `_pure_pass_r` for the z-faces."""
     for i_k in range(nz + 1):
         k = NG + i_k
@@ -112,10 +113,10 @@ def _pure_pass_z(vol_flux_z, r, e, pre_vol, owner, m, vf, mf, ef, nz):
             f = vol_flux_z[k, j]
             vp, mp, ep = _pure_flux(f, m, owner[k - 2, j], owner[k - 1, j], owner[k, j],
                                     r[k - 2, j], r[k - 1, j], r[k, j], e[k - 2, j],
-                                    e[k - 1, j], e[k, j], pre_vol[k - 1, j])
+                                    e[k - 1, j], e[k, j], pre_vol[k - 1, j], slope)
             vn, mn, en = _pure_flux(f, m, owner[k + 1, j], owner[k, j], owner[k - 1, j],
                                     r[k + 1, j], r[k, j], r[k - 1, j], e[k + 1, j], e[k, j],
-                                    e[k - 1, j], pre_vol[k, j])
+                                    e[k - 1, j], pre_vol[k, j], slope)
             pos = f > 0.0
             vf[k, j] = vp if pos else vn
             mf[k, j] = mp if pos else mn
@@ -133,13 +134,13 @@ def _sum_materials(mflux, eflux, n, k, j):
 
 @njit(cache=True, error_model="numpy")
 def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n, vflux,
-                      mflux, eflux, mass_flux_r, energy_flux_r, nr):
+                      mflux, eflux, mass_flux_r, energy_flux_r, nr, slope=1.0):
     """Material fluxes through the interior and boundary r-faces of every row but the outermost
     ghost rows; their sums into `mass_flux_r`, `energy_flux_r` (g, erg). Pure donors first,
     material by material; then the faces whose donor is mixed, with the PLIC shares."""
     for m in range(n):
         _pure_pass_r(vol_flux_r, rho[m], ener[m], pre_vol, owner, m, vflux[m], mflux[m],
-                     eflux[m], nr)
+                     eflux[m], nr, slope)
     phi = np.empty(n + 1)
     for k in range(1, frac.shape[1] - 1):
         for i_j in range(nr + 1):
@@ -158,12 +159,12 @@ def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n
 
 @njit(cache=True, error_model="numpy")
 def material_fluxes_z(vol_flux_z, frac, rho, ener, pre_vol, la, lb, ld, owner, n, vflux,
-                      mflux, eflux, mass_flux_z, energy_flux_z, nz):
+                      mflux, eflux, mass_flux_z, energy_flux_z, nz, slope=1.0):
     """Material fluxes through the interior and boundary z-faces of every column but the
     outermost ghost columns; their sums into `mass_flux_z`, `energy_flux_z` (g, erg)."""
     for m in range(n):
         _pure_pass_z(vol_flux_z, rho[m], ener[m], pre_vol, owner, m, vflux[m], mflux[m],
-                     eflux[m], nz)
+                     eflux[m], nz, slope)
     phi = np.empty(n + 1)
     for i_k in range(nz + 1):
         k = NG + i_k

@@ -6,7 +6,8 @@ and n + 1) is the mean of the four cell-face mass fluxes around it. The node mas
 sweep is a quarter of its four cells' mass (the cells' post-sweep density × post-sweep
 volume), and before it that minus the net dual inflow. Each velocity component is then
 advected with those mass fluxes and van Leer limited face values, so momentum is conserved to
-round-off in the interior.
+round-off in the interior. `slope` (0 for `[solver] remap_order = 1`, `remap` module doc)
+leaves the donor node's velocity.
 """
 
 from numba import njit
@@ -60,26 +61,26 @@ def node_masses_z(mass_flux_z, density, post_vol, node_flux, node_mass_pre, node
 
 
 @njit(cache=True, error_model="numpy")
-def _face_velocity(flux, v_u, v_d, v_w, mass_d):
+def _face_velocity(flux, v_u, v_d, v_w, mass_d, slope):
     # σ ≤ 1 under the CFL condition; a donor node without mass (void) gets the donor value
     sigma = abs(flux) / mass_d if abs(flux) < mass_d else 1.0
-    return v_d + 0.5 * (1.0 - sigma) * van_leer(v_d - v_u, v_w - v_d)
+    return v_d + 0.5 * slope * (1.0 - sigma) * van_leer(v_d - v_u, v_w - v_d)
 
 
 @njit(cache=True, error_model="numpy")
-def _upwind_velocity(f, v_m1, v_0, v_p1, v_p2, mass_0, mass_p1):
+def _upwind_velocity(f, v_m1, v_0, v_p1, v_p2, mass_0, mass_p1, slope):
     """Velocity on the dual face between nodes 0 and p1; the sign of `f` picks the donor.
 
     Both choices are evaluated (fixed offsets vectorise, flow-dependent indices do not).
     """
-    pos = _face_velocity(f, v_m1, v_0, v_p1, mass_0)
-    neg = _face_velocity(f, v_p2, v_p1, v_0, mass_p1)
+    pos = _face_velocity(f, v_m1, v_0, v_p1, mass_0, slope)
+    neg = _face_velocity(f, v_p2, v_p1, v_0, mass_p1, slope)
     return neg if f < 0.0 else pos
 
 
 @njit(cache=True, error_model="numpy")
 def advect_velocity_r(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, ke_flux, ke_lost,
-                      nr, nz):
+                      nr, nz, slope=1.0):
     """One velocity component (cm/s) of the interior and boundary nodes after an r-sweep.
 
     Adds to `ke_lost` (erg) the kinetic energy of this component that the remap destroys at
@@ -91,7 +92,7 @@ def advect_velocity_r(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
             n = NG - 1 + i_n
             f = node_flux[k, n]
             v_face = _upwind_velocity(f, vel[k, n - 1], vel[k, n], vel[k, n + 1], vel[k, n + 2],
-                                      node_mass_pre[k, n], node_mass_pre[k, n + 1])
+                                      node_mass_pre[k, n], node_mass_pre[k, n + 1], slope)
             mom_flux[k, n] = f * v_face
             ke_flux[k, n] = 0.5 * mom_flux[k, n] * v_face
         for i_n in range(nr + 1):
@@ -108,7 +109,7 @@ def advect_velocity_r(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
 
 @njit(cache=True, error_model="numpy")
 def advect_velocity_z(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, ke_flux, ke_lost,
-                      nr, nz):
+                      nr, nz, slope=1.0):
     """One velocity component (cm/s) of the nodes after a z-sweep; `ke_lost` as for r."""
     for i_n in range(nz + 2):
         n = NG - 1 + i_n
@@ -116,7 +117,7 @@ def advect_velocity_z(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
             j = NG + i_j
             f = node_flux[n, j]
             v_face = _upwind_velocity(f, vel[n - 1, j], vel[n, j], vel[n + 1, j], vel[n + 2, j],
-                                      node_mass_pre[n, j], node_mass_pre[n + 1, j])
+                                      node_mass_pre[n, j], node_mass_pre[n + 1, j], slope)
             mom_flux[n, j] = f * v_face
             ke_flux[n, j] = 0.5 * mom_flux[n, j] * v_face
     for i_n in range(nz + 1):

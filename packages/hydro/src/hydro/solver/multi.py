@@ -240,14 +240,15 @@ class MultiMaterialSimulation(Simulation):
         if along_r:
             material_fluxes_r(s.vol_flux_r, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n,
                               ms.vflux_r, ms.mflux_r, ms.eflux_r, s.mass_flux_r,
-                              s.energy_flux_r, nr)
+                              s.energy_flux_r, nr, self.slope)
             outflow_ghost_fluxes_r(s.vol_flux_r, ms.vflux_r, ms.mflux_r, ms.eflux_r,
                                    s.mass_flux_r, s.energy_flux_r, n, bc, nr, nz)
             diag.boundary_advection_r(s.mass_flux_r, s.energy_flux_r, s.vel_r1, s.vel_z1, nr,
                                       nz, self.stats.boundary)
             for i in self.porous:
                 alpha_fluxes_r(s.vol_flux_r, ms.vflux_r[i], ms.mflux_r[i], ms.alpha1[i],
-                               ms.rho1[i], ms.owner, s.pre_vol, i, ms.aflux_r[i], nr, nz)
+                               ms.rho1[i], ms.owner, s.pre_vol, i, ms.aflux_r[i], nr, nz,
+                               self.slope)
                 alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, ms.aflux_r[i], 0, 1,
                            ms.work_a[i], nr, nz)
             if self.strength is not None:
@@ -263,18 +264,19 @@ class MultiMaterialSimulation(Simulation):
                           s.node_mass_post, nr, nz)
             for vel in (s.vel_r1, s.vel_z1):
                 advect_velocity_r(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz)
+                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
         else:
             material_fluxes_z(s.vol_flux_z, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n,
                               ms.vflux_z, ms.mflux_z, ms.eflux_z, s.mass_flux_z,
-                              s.energy_flux_z, nz)
+                              s.energy_flux_z, nz, self.slope)
             outflow_ghost_fluxes_z(s.vol_flux_z, ms.vflux_z, ms.mflux_z, ms.eflux_z,
                                    s.mass_flux_z, s.energy_flux_z, n, bc, nr, nz)
             diag.boundary_advection_z(s.mass_flux_z, s.energy_flux_z, s.vel_r1, s.vel_z1, nr,
                                       nz, self.stats.boundary)
             for i in self.porous:
                 alpha_fluxes_z(s.vol_flux_z, ms.vflux_z[i], ms.mflux_z[i], ms.alpha1[i],
-                               ms.rho1[i], ms.owner, s.pre_vol, i, ms.aflux_z[i], nr, nz)
+                               ms.rho1[i], ms.owner, s.pre_vol, i, ms.aflux_z[i], nr, nz,
+                               self.slope)
                 alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, ms.aflux_z[i], 1, 0,
                            ms.work_a[i], nr, nz)
             if self.strength is not None:
@@ -290,7 +292,7 @@ class MultiMaterialSimulation(Simulation):
                           s.node_mass_post, nr, nz)
             for vel in (s.vel_r1, s.vel_z1):
                 advect_velocity_z(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz)
+                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_mixed(s.ke_lost, s.density1, s.post_vol, ms.frac1, ms.ener1,
                                          n, s.ke_flux, s.energy1, nr, nz)

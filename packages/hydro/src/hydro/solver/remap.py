@@ -11,6 +11,13 @@ upwind (donor) cell's value plus a van Leer (1977) harmonic-mean slope,
 (U upwind, D donor, W downwind cell along the flow; σ the fraction of the donor swept), which
 is second order where smooth and monotone. Density is advected by volume, specific energy by
 mass, so mass and internal energy are conserved to round-off.
+
+`slope` (the scene's `[solver] remap_order`: 1.0 for order 2, 0.0 for order 1) multiplies the
+limited slope term of every face value; 0 leaves the donor cell's value (first-order donor cell).
+The same factor reaches the per-material (`mixed_remap`), α (`alpha_remap`) and node-momentum
+(`momentum`) remaps; the stress remap (`strength_remap`) is donor cell at either order. The
+public kernels default to `slope = 1.0`. `0.5 * slope` is loop-invariant, so order 2 costs what
+it did before the switch.
 """
 
 from numba import njit
@@ -57,30 +64,33 @@ def sweep_volumes(volume, vol_flux_r, vol_flux_z, along_r, first, pre_vol, post_
 
 
 @njit(cache=True, error_model="numpy")
-def _face_fluxes(flux, rho_u, rho_d, rho_w, e_u, e_d, e_w, vol_d):
-    """Mass (g) and internal energy (erg) through one face of volume flux `flux`."""
+def _face_fluxes(flux, rho_u, rho_d, rho_w, e_u, e_d, e_w, vol_d, slope):
+    """Mass (g) and internal energy (erg) through one face of volume flux `flux`; `slope` (1 or
+    0) scales the limited slope term (module doc)."""
     sigma = abs(flux) / vol_d
-    mass = flux * (rho_d + 0.5 * (1.0 - sigma) * van_leer(rho_d - rho_u, rho_w - rho_d))
+    mass = flux * (rho_d + 0.5 * slope * (1.0 - sigma) * van_leer(rho_d - rho_u, rho_w - rho_d))
     sigma_m = abs(mass) / (rho_d * vol_d)
-    energy = mass * (e_d + 0.5 * (1.0 - sigma_m) * van_leer(e_d - e_u, e_w - e_d))
+    energy = mass * (e_d + 0.5 * slope * (1.0 - sigma_m) * van_leer(e_d - e_u, e_w - e_d))
     return mass, energy
 
 
 @njit(cache=True, error_model="numpy")
-def _upwind_fluxes(f, rho_m2, rho_m1, rho_0, rho_p1, e_m2, e_m1, e_0, e_p1, vol_m1, vol_0):
+def _upwind_fluxes(f, rho_m2, rho_m1, rho_0, rho_p1, e_m2, e_m1, e_0, e_p1, vol_m1, vol_0,
+                   slope):
     """Fluxes through the face between cells m1 and 0 (neighbours m2, p1 beyond them).
 
     Both donor choices are evaluated and the sign of the volume flux `f` picks one: fixed
     offsets instead of flow-dependent indices let the loop vectorise.
     """
-    m_pos, e_pos = _face_fluxes(f, rho_m2, rho_m1, rho_0, e_m2, e_m1, e_0, vol_m1)
-    m_neg, e_neg = _face_fluxes(f, rho_p1, rho_0, rho_m1, e_p1, e_0, e_m1, vol_0)
+    m_pos, e_pos = _face_fluxes(f, rho_m2, rho_m1, rho_0, e_m2, e_m1, e_0, vol_m1, slope)
+    m_neg, e_neg = _face_fluxes(f, rho_p1, rho_0, rho_m1, e_p1, e_0, e_m1, vol_0, slope)
     positive = f > 0.0
     return (m_pos if positive else m_neg), (e_pos if positive else e_neg)
 
 
 @njit(cache=True, error_model="numpy")
-def cell_fluxes_r(vol_flux_r, density, energy, pre_vol, mass_flux_r, energy_flux_r, nr):
+def cell_fluxes_r(vol_flux_r, density, energy, pre_vol, mass_flux_r, energy_flux_r, nr,
+                  slope=1.0):
     """Mass and energy through the interior and boundary r-faces, every row (ghost rows too)."""
     for k in range(density.shape[0]):
         for i_j in range(nr + 1):
@@ -88,13 +98,14 @@ def cell_fluxes_r(vol_flux_r, density, energy, pre_vol, mass_flux_r, energy_flux
             m, e = _upwind_fluxes(vol_flux_r[k, j], density[k, j - 2], density[k, j - 1],
                                   density[k, j], density[k, j + 1], energy[k, j - 2],
                                   energy[k, j - 1], energy[k, j], energy[k, j + 1],
-                                  pre_vol[k, j - 1], pre_vol[k, j])
+                                  pre_vol[k, j - 1], pre_vol[k, j], slope)
             mass_flux_r[k, j] = m
             energy_flux_r[k, j] = e
 
 
 @njit(cache=True, error_model="numpy")
-def cell_fluxes_z(vol_flux_z, density, energy, pre_vol, mass_flux_z, energy_flux_z, nz):
+def cell_fluxes_z(vol_flux_z, density, energy, pre_vol, mass_flux_z, energy_flux_z, nz,
+                  slope=1.0):
     """Mass and energy through the interior and boundary z-faces, every column."""
     for i_k in range(nz + 1):
         k = NG + i_k
@@ -102,7 +113,7 @@ def cell_fluxes_z(vol_flux_z, density, energy, pre_vol, mass_flux_z, energy_flux
             m, e = _upwind_fluxes(vol_flux_z[k, j], density[k - 2, j], density[k - 1, j],
                                   density[k, j], density[k + 1, j], energy[k - 2, j],
                                   energy[k - 1, j], energy[k, j], energy[k + 1, j],
-                                  pre_vol[k - 1, j], pre_vol[k, j])
+                                  pre_vol[k - 1, j], pre_vol[k, j], slope)
             mass_flux_z[k, j] = m
             energy_flux_z[k, j] = e
 
