@@ -171,7 +171,8 @@ def test_shock_in_one_step_matches_reference_and_bracketed_solver(rho):
     e = 0.5 * (rho - POR.rho_p) / (rho * POR.rho_p) * 1e10  # some positive energy
     a_n, p_n = _update(rho, e, A0, 0.0)
     a_r, p_r = ref.update(rho, e, A0, 0.0)
-    a_b, p_b = pa._update_bracketed(AL.eos_id, AL.eos_params, PP, rho, e, A0, 0.0)
+    a_b = pa._alpha_bracketed(AL.eos_id, AL.eos_params, PP, rho, e, A0, 0.0)
+    p_b = pa.porous_pressure(AL.eos_id, AL.eos_params, PP, rho, e, a_b)
     assert a_n == pytest.approx(a_r, rel=1e-12) and a_n == pytest.approx(a_b, rel=1e-12)
     assert p_n == pytest.approx(p_r, rel=1e-10) and p_n == pytest.approx(p_b, rel=1e-10)
     assert a_n == pytest.approx(pa.alpha_max(PP, p_n), rel=1e-12)  # loading ends on α_max
@@ -205,7 +206,8 @@ def test_newton_update_agrees_with_bracketed_solve_across_the_paper_box():
         rho = solid.rho0 * (1 + p_old / solid.bulk_modulus) / a_old * u(0.9, 1.15)
         e = u(0.0, 3e10)
         a1, p1 = pa.update(m.eos_id, ep, pp, rho, e, a_old, p_old)
-        a2, p2 = pa._update_bracketed(m.eos_id, ep, pp, rho, e, a_old, p_old)
+        a2 = pa._alpha_bracketed(m.eos_id, ep, pp, rho, e, a_old, p_old)
+        p2 = pa.porous_pressure(m.eos_id, ep, pp, rho, e, a2)
         assert 1.0 <= a1 <= m.initial_alpha
         assert a1 == pytest.approx(a2, rel=1e-11)
         assert p1 == pytest.approx(p2, rel=1e-9, abs=1e-12 * solid.bulk_modulus)

@@ -214,8 +214,8 @@ def _bracket(eos_id, ep, pp, rho, e, alpha_old, p_old):
 
 
 @njit(cache=True)
-def _update_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old):
-    """The robust path of `update`: Illinois iteration on a bracket of the root."""
+def _alpha_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old):
+    """The robust path of `update_alpha`: Illinois iteration on a bracket of the root; α."""
     lo, r_lo, hi, r_hi = _bracket(eos_id, ep, pp, rho, e, alpha_old, p_old)
     atol = _ABS_TOL * pp[PA_K0]
     side = 0
@@ -240,9 +240,7 @@ def _update_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old):
             if side == 1:
                 r_lo *= 0.5
             side = 1
-    p = 0.5 * (lo + hi)
-    a = alpha_of_pressure(pp, p, alpha_old, p_old)
-    return a, porous_pressure(eos_id, ep, pp, rho, e, a)
+    return alpha_of_pressure(pp, 0.5 * (lo + hi), alpha_old, p_old)
 
 
 @njit(cache=True)
@@ -250,12 +248,23 @@ def update(eos_id, ep, pp, rho, e, alpha_old, p_old):
     """Consistent (α, P) for the new (ρ, E) from the old (α_old, P_old); see the module doc.
 
     ρ is the bulk density (g/cm³), E erg/g, pressures dyne/cm². Returns (α, P) with
-    P = P̄(αρ, E)/α exactly and 1 ≤ α ≤ α0. Newton from P_old with the analytic derivative
-    α + dα/dP (P − ρ ∂P̄/∂ρ_s), safeguarded by the bracket it builds; if that fails (no finite
-    bracket, no convergence) the bracketed Illinois solve takes over.
+    P = P̄(αρ, E)/α exactly and 1 ≤ α ≤ α0: α from `update_alpha`, P from it.
+    """
+    a = update_alpha(eos_id, ep, pp, rho, e, alpha_old, p_old)
+    return a, porous_pressure(eos_id, ep, pp, rho, e, a)
+
+
+@njit(cache=True)
+def update_alpha(eos_id, ep, pp, rho, e, alpha_old, p_old):
+    """α of the consistent update (`update`), without evaluating P at it: a caller that needs
+    P and c at α evaluates the EoS there once for both.
+
+    Newton from P_old with the analytic derivative α + dα/dP (P − ρ ∂P̄/∂ρ_s), safeguarded by
+    the bracket it builds; if that fails (no finite bracket, no convergence) the bracketed
+    Illinois solve takes over.
     """
     if not is_porous(pp):
-        return 1.0, pressure(eos_id, ep, rho, e)
+        return 1.0
     atol = _ABS_TOL * pp[PA_K0]
     lo = -np.inf
     hi = np.inf
@@ -267,7 +276,7 @@ def update(eos_id, ep, pp, rho, e, alpha_old, p_old):
         pb, dpb, _ = pressure_derivatives(eos_id, ep, a * rho, e)
         r = a * p - pb
         if r == 0.0:
-            return a, pb / a
+            return a
         if r < 0.0:
             lo = p
             if p == p_old and p > pp[PA_PE] and a >= alpha_max(pp, p) * (1.0 - 1.0e-12):
@@ -283,19 +292,18 @@ def update(eos_id, ep, pp, rho, e, alpha_old, p_old):
             # the error is far below round-off
             if abs(step) <= _NEWTON_STEP_TOL * abs(p) + atol:
                 # α to first order in the (tiny) last step; P follows α exactly
-                a = _clip_alpha(pp, a - da * step)
-                return a, porous_pressure(eos_id, ep, pp, rho, e, a)
+                return _clip_alpha(pp, a - da * step)
             p_new = p - step
         bracketed = np.isfinite(lo) and np.isfinite(hi)
         if not (lo < p_new < hi) or (bracketed and abs(r) > 0.5 * r_prev):
             # Newton left the bracket or stalls (the kinks of α(P) at Pe and where the elastic
             # path meets the crush curve): bisect
             if not bracketed:
-                return _update_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old)
+                return _alpha_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old)
             p_new = 0.5 * (lo + hi)
         r_prev = abs(r)
         p = p_new
-    return _update_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old)
+    return _alpha_bracketed(eos_id, ep, pp, rho, e, alpha_old, p_old)
 
 
 @njit(cache=True)

@@ -20,7 +20,7 @@ distension. Two kernels, both only in the interior cells that hold the material 
 
 Both give the porous sound speed c² = h(α)² c̄²(αρ, E), so the time step and the artificial
 viscosity (which take the cell's largest material sound speed) see it — except in tension at
-α = α0 (`_sound_speed`): there α cannot grow (1 ≤ α ≤ α0), so the material answers with its
+α = α0 (`_state`): there α cannot grow (1 ≤ α ≤ α0), so the material answers with its
 solid's stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce times the elastic-branch
 speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous aluminium ahead of a
 precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
@@ -39,13 +39,17 @@ from hydro.solver.layout import NG
 
 
 @njit(cache=True, error_model="numpy")
-def _sound_speed(eos_id, ep, pp, rho, e, alpha, p):
-    """c (cm/s) of the porous state (module doc): h(α) c̄(αρ, E), or c̄ at α = α0, P ≤ 0."""
-    if p <= 0.0:
-        c2 = eos_point.sound_speed_squared(eos_id, ep, alpha * rho, e)
-    else:
-        c2 = pa.porous_sound_speed_squared(eos_id, ep, pp, rho, e, alpha)
-    return math.sqrt(max(c2, 0.0))
+def _state(eos_id, ep, pp, rho, e, alpha):
+    """(P (dyne/cm²), c (cm/s)) of the porous state at α from one evaluation of the solid EoS:
+    P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E), or c̄ where P ≤ 0 (module doc)."""
+    rho_s = alpha * rho
+    ps, dps_drho, dps_de = eos_point.pressure_derivatives(eos_id, ep, rho_s, e)
+    p = ps / alpha
+    c2 = dps_drho + ps * dps_de / (rho_s * rho_s)
+    if p > 0.0:
+        h = pa.sound_speed_ratio(pp, alpha)
+        c2 = h * h * c2
+    return p, math.sqrt(max(c2, 0.0))
 
 
 @njit(cache=True, error_model="numpy")
@@ -65,26 +69,20 @@ def porous_update_present(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alp
                 if a_old <= 1.0:
                     # fully compacted: the elastic slope vanishes at α = 1 (h = 1), so α stays
                     # 1 and P = P̄(ρ, E) exactly, without the iteration of `porosity.update`
-                    p = eos_point.pressure(eos_id, ep, r, e)
-                    alpha[k, j] = 1.0
-                    pressure[k, j] = p
-                    soundspeed[k, j] = _sound_speed(eos_id, ep, pp, r, e, 1.0, p)
-                    continue
-                if a_old >= a0 and p_start <= 0.0:
+                    a = 1.0
+                elif a_old >= a0 and p_start <= 0.0:
                     # on the flat part α = α0 (P ≤ 0) of the clipped elastic branch through
-                    # (0, α0): reloading leaves it at P = 0 (module doc) ...
-                    p_start = 0.0
-                    p = eos_point.pressure(eos_id, ep, a0 * r, e) / a0
+                    # (0, α0): a state still in tension stays on it, α = α0 exactly ...
+                    p, c = _state(eos_id, ep, pp, r, e, a0)
                     if p <= 0.0:
-                        # ... and a state still in tension stays on it: α = α0 exactly
-                        alpha[k, j] = a0
-                        pressure[k, j] = p
-                        soundspeed[k, j] = _sound_speed(eos_id, ep, pp, r, e, a0, p)
+                        alpha[k, j], pressure[k, j], soundspeed[k, j] = a0, p, c
                         continue
-                a, p = pa.update(eos_id, ep, pp, r, e, a_old, p_start)
+                    # ... and reloading leaves it at P = 0 (module doc)
+                    a = pa.update_alpha(eos_id, ep, pp, r, e, a_old, 0.0)
+                else:
+                    a = pa.update_alpha(eos_id, ep, pp, r, e, a_old, p_start)
                 alpha[k, j] = a
-                pressure[k, j] = p
-                soundspeed[k, j] = _sound_speed(eos_id, ep, pp, r, e, a, p)
+                pressure[k, j], soundspeed[k, j] = _state(eos_id, ep, pp, r, e, a)
             else:
                 alpha[k, j] = a0
 
@@ -97,8 +95,6 @@ def porous_eos_present(eos_id, ep, pp, frac, rho, ener, alpha, pressure, soundsp
         for i_j in range(nr):
             j = NG + i_j
             if frac[k, j] > 0.0:
-                r, e, a = rho[k, j], ener[k, j], alpha[k, j]
-                p = pa.porous_pressure(eos_id, ep, pp, r, e, a)
-                pressure[k, j] = p
-                soundspeed[k, j] = _sound_speed(eos_id, ep, pp, r, e, a, p)
+                pressure[k, j], soundspeed[k, j] = _state(eos_id, ep, pp, rho[k, j], ener[k, j],
+                                                          alpha[k, j])
 
