@@ -16,7 +16,7 @@ from hydro.materials import mie_gruneisen as mg
 from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pressure(model_id, params, rho, e):
     """P(ρ, E), dyne/cm²."""
     if model_id == MIE_GRUNEISEN:
@@ -28,7 +28,7 @@ def pressure(model_id, params, rho, e):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sound_speed_squared(model_id, params, rho, e):
     """c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ, cm²/s² (may be ≤ 0 in strong tension; not clamped)."""
     if model_id == MIE_GRUNEISEN:
@@ -40,7 +40,7 @@ def sound_speed_squared(model_id, params, rho, e):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pressure_derivatives(model_id, params, rho, e):
     """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ): dyne/cm², cm²/s², g/cm³ (c² = ∂P/∂ρ + P/ρ² ∂P/∂E)."""
     if model_id == MIE_GRUNEISEN:
@@ -52,7 +52,7 @@ def pressure_derivatives(model_id, params, rho, e):
     return np.nan, np.nan, np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def temperature(model_id, params, rho, e):
     """T(ρ, E), eV."""
     if model_id == MIE_GRUNEISEN:
@@ -64,7 +64,7 @@ def temperature(model_id, params, rho, e):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def energy_from_temperature(model_id, params, rho, t):
     """E(ρ, T), erg/g."""
     if model_id == MIE_GRUNEISEN:
@@ -76,7 +76,7 @@ def energy_from_temperature(model_id, params, rho, t):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def energy_from_pressure(model_id, params, rho, p):
     """E(ρ, P), erg/g: the energy that gives pressure P at density ρ (all three are linear in E)."""
     if model_id == MIE_GRUNEISEN:
@@ -97,7 +97,7 @@ _ENERGY_FROM_TEMPERATURE = 3
 _ENERGY_FROM_PRESSURE = 4
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _map(which, model_id, params, rho, x, out):
     for i in range(rho.size):
         if which == _PRESSURE:

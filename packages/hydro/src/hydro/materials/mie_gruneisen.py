@@ -50,7 +50,7 @@ from hydro.materials.layout import (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _series(params, mu):
     """E_R, dE_R/dμ, d²E_R/dμ² of the five-term series (erg/g), for 0 ≤ μ < 1/s."""
     a0 = params[MG_A0]
@@ -73,7 +73,7 @@ def _series(params, mu):
     return half_cs2 * f0, half_cs2 * f1, half_cs2 * f2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reference_curve(params, mu):
     """E_R(μ), dE_R/dμ, d²E_R/dμ² in erg/g, with the tension and μ_cap continuations."""
     if mu < 0.0:
@@ -87,19 +87,19 @@ def reference_curve(params, mu):
     return _series(params, mu)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def compression(params, rho):
     """μ = 1 − ρ0/ρ (−)."""
     return 1.0 - params[MG_RHO0] / rho
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reference_temperature(params, mu):
     """T_R = T0 exp(Γ0 μ), eV."""
     return params[MG_T0] * math.exp(params[MG_GAMMA0] * mu)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pressure(params, rho, e):
     """P(ρ, E) in dyne/cm² for ρ in g/cm³, E in erg/g."""
     rho0 = params[MG_RHO0]
@@ -107,7 +107,7 @@ def pressure(params, rho, e):
     return rho0 * der + params[MG_GAMMA0] * rho0 * (e - er)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sound_speed_squared(params, rho, e):
     """c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ in cm²/s²."""
     rho0 = params[MG_RHO0]
@@ -118,7 +118,7 @@ def sound_speed_squared(params, rho, e):
     return ratio * ratio * (d2er - g0 * der) + g0 * rho0 * p / (rho * rho)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def pressure_derivatives(params, rho, e):
     """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ) in dyne/cm², erg/g (= cm²/s²), g/cm³."""
     rho0 = params[MG_RHO0]
@@ -128,7 +128,7 @@ def pressure_derivatives(params, rho, e):
     return rho0 * der + g0 * rho0 * (e - er), ratio * ratio * (d2er - g0 * der), g0 * rho0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def temperature(params, rho, e):
     """T(ρ, E) = T_R + (E − E_R)/cv in eV."""
     mu = compression(params, rho)
@@ -136,7 +136,7 @@ def temperature(params, rho, e):
     return reference_temperature(params, mu) + (e - er) / params[MG_CV]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def energy_from_temperature(params, rho, t):
     """E(ρ, T) = E_R + cv (T − T_R) in erg/g."""
     mu = compression(params, rho)
@@ -144,7 +144,7 @@ def energy_from_temperature(params, rho, t):
     return er + params[MG_CV] * (t - reference_temperature(params, mu))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def energy_from_pressure(params, rho, p):
     """E(ρ, P) = E_R + (P − P_R)/(Γ0 ρ0) in erg/g (Γ0 > 0 required)."""
     rho0 = params[MG_RHO0]

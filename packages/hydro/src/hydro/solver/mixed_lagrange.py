@@ -37,6 +37,7 @@ import numpy as np
 from numba import njit
 
 from hydro.solver.eos_update import eos_update_present
+from hydro.solver.interface import ALL_VOID
 from hydro.solver.layout import NG, TINY
 
 #: Largest relative volume change of one material that the relaxation term may cause per call.
@@ -54,7 +55,7 @@ def _void_change(change, f_void, v0):
     return f_void * change
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _modulus_floor(frac0, rho0, mat_c, n, k, j):
     """Smallest bulk modulus ρc² (dyne/cm²) a material of cell (k, j) is given: `K_REL_FLOOR`
     of the stiffest one's (and at least `K_FLOOR`), so a material with c = 0 (deep tension)
@@ -73,7 +74,7 @@ def _weight(frac0, rho0, mat_c, m, k, j, v0, floor):
     return frac0[m, k, j] * v0 / max(rho0[m, k, j] * mat_c[m, k, j] ** 2, floor)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _volume_changes(frac0, rho0, mat_p, mat_c, n, k, j, v0, dv_mat, dv):
     """ΔV_m of every material of mixed cell (k, j) into `dv`; returns Σ f_m (0: all void).
 
@@ -165,7 +166,7 @@ def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, strain_r, strai
                 e1[k, j] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _mixed_cell(frac0, rho0, ener0, mat_p, mat_c, pressure, visc_work, v0, change,
                 ref_density, frac1, rho1, ener1, n, k, j, dv):
     """The closure of the module doc in one mixed (or all-void) cell; `visc_work` (erg) is
@@ -190,6 +191,23 @@ def _mixed_cell(frac0, rho0, ener0, mat_p, mat_c, pressure, visc_work, v0, chang
             frac1[m, k, j] = 0.0
             rho1[m, k, j] = ref_density[m]
             ener1[m, k, j] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _empty_cell(frac0, frac1, rho1, ener1, ref_density, n, k, j, v0, change):
+    """A cell of void only (no material trace): what `_mixed_cell` does there, without the
+    closure — the void takes the whole change, absent materials keep their reference state.
+    Returns False (and does nothing) if a material is present."""
+    for m in range(n):
+        if frac0[m, k, j] > 0.0:
+            return False
+    frac1[n, k, j] = (frac0[n, k, j] * v0 + _void_change(change, frac0[n, k, j], v0)) \
+        / (v0 + change)
+    for m in range(n):
+        frac1[m, k, j] = 0.0
+        rho1[m, k, j] = ref_density[m]
+        ener1[m, k, j] = 0.0
+    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -220,6 +238,9 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
             v0 = volume[k, j]
             if owner[k, j] >= 0:
                 frac1[n, k, j] = frac0[n, k, j] * v0 / (v0 + change[k, j])
+            elif owner[k, j] == ALL_VOID and _empty_cell(frac0, frac1, rho1, ener1, ref_density,
+                                                         n, k, j, v0, change[k, j]):
+                continue
             else:
                 visc_work = visc_r[k, j] * strain_r[k, j] + visc_z[k, j] * strain_z[k, j]
                 _mixed_cell(frac0, rho0, ener0, mat_p, mat_c, pressure[k, j], visc_work, v0,

@@ -47,7 +47,11 @@ from hydro.solver.momentum import (
     node_masses_r,
     node_masses_z,
 )
-from hydro.solver.porous_update import porous_eos_present, porous_update_present
+from hydro.solver.porous_update import (
+    porous_alpha_present,
+    porous_eos_present,
+    porous_update_present,
+)
 from hydro.solver.remap import sweep_volumes, volume_fluxes
 from hydro.solver.strength import Strength, build_strength
 from hydro.solver.tension import tension_cutoff, tension_limits
@@ -128,15 +132,19 @@ class MultiMaterialSimulation(Simulation):
         if self.strength is not None:
             self.strength.soundspeed(frac, rho, ms.mat_soundspeed, s.soundspeed, m)
 
-    def _porous_update(self, frac, rho, ener) -> None:
-        """α^{new} (into `alpha1`), P_m, c_m of the porous materials from the new ρ_m, E_m and
-        the start-of-step α^n, P^n (`porous_update.porous_update_present`)."""
+    def _porous_update(self, frac, rho, ener, with_state: bool = True) -> None:
+        """α^{new} (into `alpha1`) of the porous materials from the new ρ_m, E_m and the
+        start-of-step α^n, P^n, and with `with_state` their P_m, c_m
+        (`porous_update.porous_update_present`; without: `porous_alpha_present`)."""
         ms, m = self.mat, self.mesh
         for i in self.porous:
-            porous_update_present(int(self.eos_ids[i]), self.eos_params_all[i],
-                                  self.por_params_all[i], frac[i], rho[i], ener[i],
-                                  ms.alpha0[i], ms.pres_old[i], ms.alpha1[i],
-                                  ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr, m.nz)
+            args = (int(self.eos_ids[i]), self.eos_params_all[i], self.por_params_all[i],
+                    frac[i], rho[i], ener[i], ms.alpha0[i], ms.pres_old[i], ms.alpha1[i])
+            if with_state:
+                porous_update_present(*args, ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr,
+                                      m.nz)
+            else:
+                porous_alpha_present(*args, m.nr, m.nz)
 
     def _tension(self) -> None:
         """Open the cells where a material is below its tension limit into void (`tension`),
@@ -193,7 +201,8 @@ class MultiMaterialSimulation(Simulation):
         if self.strength is not None:
             self.strength.corrector(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0,
                                     ms.rho0, ms.ener1, m)
-        self._porous_update(ms.frac1, ms.rho1, ms.ener1)  # α^{n+1} of the Lagrangian state
+        # α^{n+1} of the Lagrangian state; its P and c come from `_check` after the remap
+        self._porous_update(ms.frac1, ms.rho1, ms.ener1, with_state=False)
         volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                       s.vol_flux_r, s.vol_flux_z)
         diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
