@@ -59,18 +59,18 @@ _REL_TOL = 1.0e-15
 _ABS_TOL = 1.0e-16  # × K0: a bracket width of ~1e-4 dyne/cm² for aluminium
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def is_porous(pp):
     """Whether α0 − 1 is large enough to carry P–α work."""
     return pp[PA_ALPHA0] - 1.0 > ALPHA0_MIN_DISTENSION
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _clip_alpha(pp, alpha):
     return min(max(alpha, 1.0), pp[PA_ALPHA0])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def alpha_max(pp, p):
     """Crush curve α_max(P) (−) for P in dyne/cm²."""
     pe = pp[PA_PE]
@@ -82,7 +82,7 @@ def alpha_max(pp, p):
     return 1.0 + (pp[PA_ALPHA0] - 1.0) * ((ps - p) / (ps - pe)) ** pp[PA_N]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dalpha_dp_compaction(pp, p):
     """dα_max/dP on the compaction branch, cm²/dyne (0 outside Pe < P < Ps)."""
     pe = pp[PA_PE]
@@ -93,13 +93,13 @@ def dalpha_dp_compaction(pp, p):
     return -n * (pp[PA_ALPHA0] - 1.0) * (ps - p) ** (n - 1.0) / (ps - pe) ** n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sound_speed_ratio(pp, alpha):
     """h(α) = c/c̄: ce/cs at α0, 1 at α = 1 (linear in α)."""
     return 1.0 + pp[PA_H_SLOPE] * (_clip_alpha(pp, alpha) - 1.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dalpha_dp_elastic(pp, alpha):
     """Elastic branch dα/dP = (α²/K0)(1 − 1/h²), cm²/dyne (≤ 0 for ce ≤ cs), α in [1, α0]."""
     a = _clip_alpha(pp, alpha)
@@ -107,7 +107,7 @@ def dalpha_dp_elastic(pp, alpha):
     return a * a * pp[PA_INV_K0] * (1.0 - 1.0 / (h * h))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _rk4(pp, alpha_start, k1_start, p_start, p_end, nsub):
     dp = (p_end - p_start) / nsub
     a = alpha_start
@@ -134,12 +134,12 @@ def elastic_substeps(pp, alpha_start, dp):
     return _substeps(dp * dalpha_dp_elastic(pp, alpha_start))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _substeps(dalpha):
     return int(min(1.0 + abs(dalpha) / ELASTIC_DALPHA_STEP, ELASTIC_MAX_SUBSTEPS))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _alpha_and_slope(pp, p, alpha_old, k1_old, p_old):
     """α(P) and dα/dP from the old state; k1_old = dα/dP (elastic) at α_old."""
     if p == p_old:
@@ -169,13 +169,13 @@ def alpha_of_pressure(pp, p, alpha_old, p_old):
     return alpha_and_slope(pp, p, alpha_old, p_old)[0]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def porous_pressure(eos_id, ep, pp, rho, e, alpha):
     """P = P̄(αρ, E)/α, dyne/cm², for bulk density ρ (g/cm³) and E (erg/g)."""
     return pressure(eos_id, ep, alpha * rho, e) / alpha
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def porous_sound_speed_squared(eos_id, ep, pp, rho, e, alpha):
     """c² = h(α)² c̄²(αρ, E), cm²/s²."""
     h = sound_speed_ratio(pp, alpha)
@@ -254,7 +254,7 @@ def update(eos_id, ep, pp, rho, e, alpha_old, p_old):
     return a, porous_pressure(eos_id, ep, pp, rho, e, a)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def update_alpha(eos_id, ep, pp, rho, e, alpha_old, p_old):
     """α of the consistent update (`update`), without evaluating P at it: a caller that needs
     P and c at α evaluates the EoS there once for both.

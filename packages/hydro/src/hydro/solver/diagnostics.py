@@ -50,7 +50,7 @@ MOMENTUM_Z_IN = 5  # g cm/s
 N_BOUNDARY = 6
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _advected(out, m, e, ur, uz):
     out[MASS_IN] += m
     out[INTERNAL_ENERGY_IN] += e

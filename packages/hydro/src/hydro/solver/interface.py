@@ -78,7 +78,7 @@ def line_constant(a, b, f):
     return alpha + min(a, 0.0) + min(b, 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _youngs(f, k, j):
     """Youngs' gradient (df/dx, df/dy) of fraction array f at cell (k, j), in index units."""
     gx = ((f[k - 1, j + 1] + 2.0 * f[k, j + 1] + f[k + 1, j + 1])

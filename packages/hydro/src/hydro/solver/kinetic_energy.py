@@ -21,7 +21,7 @@ from numba import njit
 from hydro.solver.layout import NG
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _heat(density, post_vol, energy, k, j):
     return max(density[k, j] * post_vol[k, j] * energy[k, j], 0.0)
 

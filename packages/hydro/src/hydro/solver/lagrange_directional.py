@@ -24,7 +24,7 @@ from numba import njit
 from hydro.solver.layout import NG
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _face_mean(a, b, k0, j0, k1, j1):
     return 0.25 * (a[k0, j0] + a[k1, j1] + b[k0, j0] + b[k1, j1])
 

@@ -14,7 +14,7 @@ BAD_FRACTION = 5  # a volume fraction outside [0, 1] or materials filling more t
 REASONS = {**diag.REASONS, BAD_FRACTION: "volume fraction outside [0, 1] or summing above 1"}
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _cell_code(frac, rho, ener, mat_p, mat_c, n, k, j):
     total = 0.0
     for m in range(n):

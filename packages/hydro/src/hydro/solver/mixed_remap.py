@@ -36,7 +36,7 @@ FRAC_DROP = 1.0e-12
 SIGMA_MIN = 1.0e-10
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _shares(frac, la, lb, ld, nphase, k, j, x0, x1, y0, y1, sigma, phi):
     """φ_p of every phase for the donor (k, j) and slab [x0, x1] × [y0, y1] (module doc)."""
     total = 0.0
@@ -57,7 +57,7 @@ def _shares(frac, la, lb, ld, nphase, k, j, x0, x1, y0, y1, sigma, phi):
                 phi[p] += deficit * max(frac[p, k, j] / sigma - phi[p], 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _face(flux, frac, rho, ener, pre_vol, la, lb, ld, owner, n, ku, ju, kd, jd, kw, jw, x0,
           x1, y0, y1, sigma, phi, vflux, mflux, eflux, kf, jf):
     """Per-material volume, mass and energy through face (kf, jf) from the mixed donor
@@ -181,7 +181,7 @@ def material_fluxes_z(vol_flux_z, frac, rho, ener, pre_vol, la, lb, ld, owner, n
             mass_flux_z[k, j], energy_flux_z[k, j] = _sum_materials(mflux, eflux, n, k, j)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _merge_residues(vol, mass, emass, post, n):
     """Merge emptied-material residues into the cell's largest material, or drop them where
     there is none (module doc)."""

@@ -39,7 +39,7 @@ from hydro.materials.layout import PA_ALPHA0
 from hydro.solver.layout import NG
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _state(eos_id, ep, pp, rho, e, alpha):
     """(P (dyne/cm²), c (cm/s)) of the porous state at α from one evaluation of the solid EoS:
     P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E), or c̄ where P ≤ 0 (module doc)."""
@@ -53,7 +53,7 @@ def _state(eos_id, ep, pp, rho, e, alpha):
     return p, math.sqrt(max(c2, 0.0))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0):
     """α after the update from (α_old, P^n) to (ρ, E); `p_at_a0` = P̄(α0ρ, E)/α0, used only
     for a start state on the flat part α = α0, P ≤ 0."""
@@ -67,7 +67,7 @@ def _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0):
         # state still in tension stays on it, α = α0 exactly; reloading leaves it at P = 0
         if p_at_a0 <= 0.0:
             return a0
-        return pa.update_alpha(eos_id, ep, pp, r, e, a_old, 0.0)
+        p_start = 0.0
     return pa.update_alpha(eos_id, ep, pp, r, e, a_old, p_start)
 
 

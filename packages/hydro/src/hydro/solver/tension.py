@@ -70,7 +70,7 @@ def tension_limit(material: Material) -> float:
     return default_tension_limit(material)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _excess(eos_id, ep, alpha, rho, e, p_min):
     """(P(ρ) − P_min, dP/dρ) at fixed E and α: P = P̄(αρ, E)/α, dP/dρ = ∂P̄/∂ρ_s."""
     p, dp, _ = eos_point.pressure_derivatives(eos_id, ep, alpha * rho, e)

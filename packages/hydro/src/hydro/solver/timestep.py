@@ -12,7 +12,7 @@ from numba import njit
 from hydro.solver.layout import NG, TINY
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _cell_time(density, soundspeed, visc, vel_r, vel_z, dr, dz, k, j):
     c = math.sqrt(soundspeed[k, j] ** 2 + 2.0 * visc[k, j] / max(density[k, j], TINY))
     ur = max(abs(vel_r[k, j]), abs(vel_r[k, j + 1]), abs(vel_r[k + 1, j]),

@@ -18,12 +18,12 @@ from numba import njit
 from hydro.solver.layout import NG
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _jump_r(u, k, j):
     return 0.5 * ((u[k, j + 1] + u[k + 1, j + 1]) - (u[k, j] + u[k + 1, j]))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _jump_z(w, k, j):
     return 0.5 * ((w[k + 1, j] + w[k + 1, j + 1]) - (w[k, j] + w[k, j + 1]))
 
