@@ -41,8 +41,10 @@ def _shares(frac, la, lb, ld, nphase, k, j, x0, x1, y0, y1, sigma, phi):
     """φ_p of every phase for the donor (k, j) and slab [x0, x1] × [y0, y1] (module doc)."""
     total = 0.0
     for p in range(nphase):
-        phi[p] = slab_fraction(frac[p, k, j], la[p, k, j], lb[p, k, j], ld[p, k, j],
-                               x0, x1, y0, y1)
+        # at most what the donor holds: the PLIC line constant is solved to a tolerance, so a
+        # phase lying wholly inside the slab can come out up to ~1e-9 above f_p/σ
+        phi[p] = min(slab_fraction(frac[p, k, j], la[p, k, j], lb[p, k, j], ld[p, k, j],
+                                   x0, x1, y0, y1), frac[p, k, j] / sigma)
         total += phi[p]
     if total > 1.0:
         for p in range(nphase):
