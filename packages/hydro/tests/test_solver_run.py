@@ -65,6 +65,27 @@ def test_same_scene_gives_the_same_bits():
         assert first[name].values.tobytes() == second[name].values.tobytes(), name
 
 
+
+def test_reading_the_fields_does_not_change_the_run():
+    """`fields()` re-evaluates the EoS at the current state; it must find exactly the state
+    the step left (the flyer plate spalls by 4 µs at this size, where the tension cutoff once
+    re-mixed the cells without the steel's elastic sound speed)."""
+    from hydro.scenes.flyer_plate import overrides
+    from hydro.solver.select import build_simulation
+
+    scene = load_scene("flyer_plate", {**overrides("high"), "grid.nr": 8, "grid.nz": 61})
+    states = []
+    for read in (False, True):
+        sim = build_simulation(scene)
+        for t in np.linspace(1.0e-6, 8.0e-6, 8):
+            sim.advance_to(t)
+            if read:
+                sim.fields()
+        states.append((sim.stats.steps, sim.mat.rho0.tobytes(), sim.state.vel_z0.tobytes(),
+                       sim.state.soundspeed.tobytes()))
+    assert sim.spall_cells > 0  # the case the cutoff's re-mix is in
+    assert states[0] == states[1]
+
 def test_region_edges_inside_cells_are_painted_conservatively():
     """A region cutting cells gets its exact volume share of mass (no void, one material)."""
     ds = run(load_scene("sod_z", {"grid.nz": 40, "grid.r": [0.0, 0.025],

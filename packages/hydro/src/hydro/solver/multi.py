@@ -162,6 +162,8 @@ class MultiMaterialSimulation(Simulation):
             self.spall_cells += opened
             mix_cells(ms.frac0, ms.rho0, ms.ener0, ms.mat_pressure, ms.mat_soundspeed, n,
                       s.density0, s.energy0, s.pressure, s.soundspeed, m.nr, m.nz)
+            if self.strength is not None:  # as in `_mix`: the strength's sound speed too
+                self.strength.soundspeed(ms.frac0, ms.rho0, ms.mat_soundspeed, s.soundspeed, m)
 
     # ---- one step -------------------------------------------------------------------------
     def step(self, t_target: float) -> float:
