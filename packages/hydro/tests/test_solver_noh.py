@@ -72,7 +72,9 @@ def test_shock_radius_is_t_over_3_within_two_cells(runs):
         rho, r = ds.density.values[-1, 0], ds.r.values
         face = np.argmax(rho[:-1] - rho[1:])  # steepest drop, between cells face and face + 1
         radius = 0.5 * (r[face] + r[face + 1])
-        assert abs(radius - T_END / 3.0) <= 2.0 / n, n
+        # the steepest drop sits on a face, so the error is a whole number of cells (up to the
+        # round-off of the face positions)
+        assert abs(radius - T_END / 3.0) <= 2.0 / n * (1.0 + 1.0e-9), n
 
 
 @needs_jit

@@ -145,5 +145,5 @@ class Inflow:
                              (state.vel_z1, uz)):
                 a[nodes] = value
             normal = np.abs(ur if side.normal_r else uz)
-            speed = c.max() + normal.max()
+            speed = max(c.max(), normal.max())  # as `timestep.cell_times`
             self.crossing_time = min(self.crossing_time, side.width / max(speed, TINY))
