@@ -9,8 +9,9 @@ For the high (5e5 cm/s) and the low (5e4 cm/s) impact speed, the aluminium's par
 of each block of fine cells over the block's volume, with the cylindrical volumes r Δr Δz).
 L1 is the volume-weighted mean absolute difference over the whole grid, L∞ the largest cell
 difference. Wall time is that of `hydro.run` after compilation (one thread). Two more CFL numbers
-(0.25 and 0.75 against the scene's 0.5) are run at 32 × 244. The solver's remap is van Leer
-limited second order with no first-order switch, so that row is reported as not available.
+(0.25 and 0.75 against the scene's 0.5) are run at 32 × 244, and the first-order (donor-cell,
+`[solver] remap_order = 1`) remap against the default van Leer second order at 32 × 244 and
+64 × 488.
 
 The two 128 × 976 references take tens of minutes on a shared core; they are cached as netCDF
 under out/flyer_bench/ at the repository root (git-ignored, delete to rerun) or
@@ -33,16 +34,18 @@ REFERENCE = (128, 976)
 GRIDS = ((16, 122), (32, 244), (64, 488))
 CFL_GRID = (32, 244)
 CFLS = (0.25, 0.75)
+FIRST_ORDER_GRIDS = ((32, 244), (64, 488))
 END = 12.0e-6  # s
 
 
-def simulate(velocity: str, nr: int, nz: int, cfl: float = 0.5):
-    """(aluminium partial density at END (nz, nr), wall s, steps) of the flyer plate."""
+def simulate(velocity: str, nr: int, nz: int, cfl: float = 0.5, order: int = 2):
+    """(aluminium partial density at END (nz, nr), wall s, steps) of the flyer plate, with
+    remap order `order` (1 donor cell, 2 van Leer)."""
     from hydro import load_scene, run
     from hydro.scenes.flyer_plate import overrides
 
     over = {**overrides(velocity), "grid.nr": nr, "grid.nz": nz, "time.cfl": cfl,
-            "time.end": END, "time.outputs": [END]}
+            "time.end": END, "time.outputs": [END], "solver.remap_order": order}
     start = time.perf_counter()
     ds = run(load_scene("flyer_plate", over))
     wall = time.perf_counter() - start
@@ -101,11 +104,13 @@ def measure() -> list[dict]:
     rows = []
     for velocity in ("high", "low"):
         ref = reference(velocity)
-        cases = [(g, 0.5) for g in GRIDS] + [(CFL_GRID, c) for c in CFLS]
-        for (nr, nz), cfl in cases:
-            row = {"velocity": velocity, "nr": nr, "nz": nz, "cfl": cfl, "error": None}
+        cases = ([(g, 0.5, 2) for g in GRIDS] + [(CFL_GRID, c, 2) for c in CFLS]
+                 + [(g, 0.5, 1) for g in FIRST_ORDER_GRIDS])
+        for (nr, nz), cfl, order in cases:
+            row = {"velocity": velocity, "nr": nr, "nz": nz, "cfl": cfl, "order": order,
+                   "error": None}
             try:
-                rho, row["wall"], row["steps"] = simulate(velocity, nr, nz, cfl)
+                rho, row["wall"], row["steps"] = simulate(velocity, nr, nz, cfl, order)
                 row["l1"], row["linf"] = errors(rho, ref)
             except SolverError as exc:  # a failed run is a result: say so in the table
                 row["error"] = str(exc)
@@ -122,8 +127,8 @@ def plot(rows: list[dict]) -> None:
 
     fig, ax = plt.subplots(figsize=(6, 4))
     for velocity, marker in (("high", "o"), ("low", "s")):
-        sel = [r for r in rows
-               if r["velocity"] == velocity and r["cfl"] == 0.5 and r["error"] is None]
+        sel = [r for r in rows if r["velocity"] == velocity and r["cfl"] == 0.5
+               and r["order"] == 2 and r["error"] is None]
         wall = [r["wall"] for r in sel]
         ax.loglog(wall, [r["l1"] for r in sel], marker=marker, label=f"{velocity}: L1")
         ax.loglog(wall, [r["linf"] for r in sel], marker=marker, ls="--",
@@ -132,6 +137,10 @@ def plot(rows: list[dict]) -> None:
             ax.annotate(f"{r['nr']}×{r['nz']}", (r["wall"], r["l1"]), fontsize=7)
     ax.set_xlabel("wall time (s, one thread)")
     ax.set_ylabel("aluminium density error at 12 µs (g/cm³)")
+    first = [r for r in rows if r["order"] == 1 and r["error"] is None]
+    if first:
+        ax.scatter([r["wall"] for r in first], [r["l1"] for r in first], marker="x",
+                   color="k", label="first-order remap: L1")
     ax.set_title("flyer plate: error against 128 × 976 vs cost", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -151,7 +160,8 @@ def main() -> None:
     print("| speed | grid | CFL | remap | L1 (g/cm³) | L∞ (g/cm³) | wall (s) | steps |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        head = f"| {r['velocity']} | {r['nr']} × {r['nz']} | {r['cfl']} | 2nd order | "
+        order = "2nd order" if r["order"] == 2 else "1st order"
+        head = f"| {r['velocity']} | {r['nr']} × {r['nz']} | {r['cfl']} | {order} | "
         if r["error"] is not None:
             print(head + f"run failed: {r['error']} | | | |")
             continue
@@ -160,8 +170,6 @@ def main() -> None:
         wall, steps = reference_cost(velocity)
         print(f"| {velocity} | {REFERENCE[0]} × {REFERENCE[1]} (reference) | 0.5 | 2nd order "
               f"| 0 | 0 | {wall:.0f} | {steps} |")
-    print("| both | any | any | 1st order | not available: the solver has no first-order "
-          "remap switch | | | |")
     print("\nTarget (issue 4 item 7): a table from which to choose the dataset resolution; "
           "the recommendation is in packages/hydro/docs/flyer_plate.md.")
     sys.stdout.flush()
