@@ -7,7 +7,11 @@ parameter, partly overlapping so the posterior is correlated). The exact posteri
     Σ_u = (Aᵀ A / σ_n² + I)⁻¹,   μ_u = Σ_u Aᵀ y / σ_n²,
     μ_θ = m + s ⊙ μ_u,           Σ_θ = diag(s) Σ_u diag(s).
 
-Blob amplitudes are set so the exact marginal posterior std of u spans ``std_range``.
+Blob amplitudes are solved for so that the exact marginal posterior stds of u are
+``std_range`` (linearly spaced from its first to its second value), overlaps included.
+``std_range=(s, s)`` gives every parameter the same posterior std: the σ-VAE's decoder noise
+σ* is one scalar shared by all (z-scored) outputs, so a toy whose stds differ a lot measures
+that design limit on the best-determined parameter rather than how well training converged.
 """
 
 from __future__ import annotations
@@ -68,16 +72,39 @@ def _blobs(shape: tuple[int, int], dim: int, width: float, rng: np.random.Genera
     return np.stack(cols, axis=1)
 
 
+def _solve_amplitudes(phi: np.ndarray, noise_std: float, target: np.ndarray) -> np.ndarray:
+    """Amplitudes a with sqrt(diag((diag(a) ΦᵀΦ diag(a) / σ_n² + I)⁻¹)) = target."""
+    gram = phi.T @ phi / noise_std**2
+    # a column alone has precision 1 + a_k² g_kk = 1 / target_k²: exact without overlaps
+    want = 1.0 / target**2 - 1.0
+    amp = np.sqrt(want / np.diag(gram))
+    for _ in range(500):
+        cov = np.linalg.inv(amp[:, None] * gram * amp[None, :] + np.eye(len(amp)))
+        var = np.diag(cov)
+        if np.max(np.abs(np.sqrt(var) / target - 1.0)) < 1e-10:
+            return amp
+        amp = amp * np.sqrt(want / (1.0 / var - 1.0))
+    raise ValueError(f"std_range: posterior stds {target} not reachable with these blobs")
+
+
 def make_problem(shape: tuple[int, int] = (32, 32), dim: int = 9, noise_std: float = 1.0,
                  std_range: tuple[float, float] = (0.25, 0.7), width: float | None = None,
                  seed: int = 0) -> LinearGaussianProblem:
-    """Build the toy problem; prior box = the aluminium box (centre, quarter width) when D = 9."""
+    """Build the toy problem; prior box = the aluminium box (centre, quarter width) when D = 9.
+
+    Args:
+        shape: image (H, W) in pixels. dim: number of parameters D (one blob each).
+        noise_std: σ_n, the pixel noise. std_range: exact marginal posterior stds of u, each in
+            (0, 1) (first and last, linearly spaced). width: blob std in pixels (0.22 min(H, W)
+            by default); narrower blobs overlap less, so the posterior is less correlated.
+        seed: jitter of the blob centres.
+    """
+    if not 0.0 < min(std_range) <= max(std_range) < 1.0:
+        raise ValueError(f"std_range: {std_range} must lie in (0, 1) (prior std of u is 1)")
     rng = np.random.default_rng(seed)
     width = width if width is not None else 0.22 * min(shape)
     phi = _blobs(shape, dim, width, rng)
-    target = np.linspace(std_range[0], std_range[1], dim)
-    # unit-noise precision of column k alone is 1 + a_k² |φ_k|² / σ_n² = 1 / target_k²
-    amp = noise_std * np.sqrt(1.0 / target**2 - 1.0) / np.linalg.norm(phi, axis=0)
+    amp = _solve_amplitudes(phi, noise_std, np.linspace(std_range[0], std_range[1], dim))
     if dim == len(PARAMETER_NAMES):
         lo, hi = np.array([AL_2024_RANGES[p] for p in PARAMETER_NAMES]).T
         mean, std = 0.5 * (lo + hi), 0.25 * (hi - lo)
