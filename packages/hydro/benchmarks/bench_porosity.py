@@ -32,9 +32,9 @@ def _run(porous: bool) -> dict[str, float]:
     spent = [0.0]
     update = sim._porous_update
 
-    def timed(*args):
+    def timed(*args, **kwargs):
         t = time.perf_counter()
-        update(*args)
+        update(*args, **kwargs)
         spent[0] += time.perf_counter() - t
 
     sim._porous_update = timed

@@ -132,7 +132,7 @@ def tension_cutoff(eos_id, ep, pp, porous, p_min, frac, frac_void, rho, ener, al
             frac[k, j] = f_new
             rho[k, j] = r_new
             # P_min < 0: a porous state here is at α0 in tension, stiff as its solid (c = c̄,
-            # `porous_update._sound_speed`), or on its elastic branch, as stiff as h(α) c̄
+            # `porous_update._state`), or on its elastic branch, as stiff as h(α) c̄
             pressure[k, j] = eos_point.pressure(eos_id, ep, a * r_new, e) / a
             c2 = eos_point.sound_speed_squared(eos_id, ep, a * r_new, e)
             soundspeed[k, j] = math.sqrt(max(c2, 0.0))
