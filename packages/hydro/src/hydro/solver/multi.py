@@ -47,11 +47,7 @@ from hydro.solver.momentum import (
     node_masses_r,
     node_masses_z,
 )
-from hydro.solver.porous_update import (
-    porous_alpha_present,
-    porous_eos_present,
-    porous_update_present,
-)
+from hydro.solver.porous_update import porous_eos_present, porous_update_present
 from hydro.solver.remap import sweep_volumes, volume_fluxes
 from hydro.solver.strength import Strength, build_strength
 from hydro.solver.tension import tension_cutoff, tension_limits
@@ -135,16 +131,14 @@ class MultiMaterialSimulation(Simulation):
     def _porous_update(self, frac, rho, ener, with_state: bool = True) -> None:
         """α^{new} (into `alpha1`) of the porous materials from the new ρ_m, E_m and the
         start-of-step α^n, P^n, and with `with_state` their P_m, c_m
-        (`porous_update.porous_update_present`; without: `porous_alpha_present`)."""
+        (`porous_update.porous_update_present`)."""
         ms, m = self.mat, self.mesh
         for i in self.porous:
-            args = (int(self.eos_ids[i]), self.eos_params_all[i], self.por_params_all[i],
-                    frac[i], rho[i], ener[i], ms.alpha0[i], ms.pres_old[i], ms.alpha1[i])
-            if with_state:
-                porous_update_present(*args, ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr,
-                                      m.nz)
-            else:
-                porous_alpha_present(*args, m.nr, m.nz)
+            porous_update_present(int(self.eos_ids[i]), self.eos_params_all[i],
+                                  self.por_params_all[i], frac[i], rho[i], ener[i],
+                                  ms.alpha0[i], ms.pres_old[i], ms.alpha1[i],
+                                  ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr, m.nz,
+                                  with_state)
 
     def _tension(self) -> None:
         """Open the cells where a material is below its tension limit into void (`tension`),

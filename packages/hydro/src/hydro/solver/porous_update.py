@@ -15,7 +15,6 @@ distension. Two kernels, both only in the interior cells that hold the material 
   (round-off tension ahead of a precursor grew into spall). Such a state that is still in
   tension (P̄(α0ρ, E) ≤ 0) stays at α0 with P = P̄(α0ρ, E)/α0 exactly — no iteration — as does
   a fully compacted one (α = 1: P = P̄(ρ, E)), which keeps unshocked and crushed cells cheap;
-* `porous_alpha_present` — the same α without P and c (the corrector's α^{n+1});
 * `porous_eos_present` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
   remapped state (the check at the end of a step, the read-out).
 
@@ -78,10 +77,11 @@ def _on_flat_part(pp, a_old, p_start):
 
 @njit(cache=True, error_model="numpy")
 def porous_update_present(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha, pressure,
-                          soundspeed, nr, nz):
+                          soundspeed, nr, nz, with_state=True):
     """α (−), P (dyne/cm²), c (cm/s) of one porous material from the new ρ (g/cm³), E (erg/g)
     and the start-of-step α_old, p_old, in the interior cells where f > 0 (α0 elsewhere).
-    `alpha` may not alias `alpha_old`."""
+    `alpha` may not alias `alpha_old`. Without `with_state` only α is written (the
+    corrector's α^{n+1}, whose P and c the end-of-step EoS evaluates after the remap anyway)."""
     a0 = pp[PA_ALPHA0]
     for i_k in range(nz):
         k = NG + i_k
@@ -94,31 +94,14 @@ def porous_update_present(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alp
                 if _on_flat_part(pp, a_old, p_start):
                     p_at_a0, c = _state(eos_id, ep, pp, r, e, a0)
                     if p_at_a0 <= 0.0:  # still in tension: the state at α0 is the answer
-                        alpha[k, j], pressure[k, j], soundspeed[k, j] = a0, p_at_a0, c
+                        alpha[k, j] = a0
+                        if with_state:
+                            pressure[k, j], soundspeed[k, j] = p_at_a0, c
                         continue
                 a = _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0)
                 alpha[k, j] = a
-                pressure[k, j], soundspeed[k, j] = _state(eos_id, ep, pp, r, e, a)
-            else:
-                alpha[k, j] = a0
-
-
-@njit(cache=True, error_model="numpy")
-def porous_alpha_present(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha, nr, nz):
-    """Only the α of `porous_update_present` (same arguments less P and c): the corrector's
-    α^{n+1}, whose P and c the end-of-step EoS evaluates after the remap anyway."""
-    a0 = pp[PA_ALPHA0]
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            if frac[k, j] > 0.0:
-                r, e = rho[k, j], ener[k, j]
-                a_old, p_start = alpha_old[k, j], p_old[k, j]
-                p_at_a0 = 0.0
-                if _on_flat_part(pp, a_old, p_start):
-                    p_at_a0 = eos_point.pressure(eos_id, ep, a0 * r, e) / a0
-                alpha[k, j] = _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0)
+                if with_state:
+                    pressure[k, j], soundspeed[k, j] = _state(eos_id, ep, pp, r, e, a)
             else:
                 alpha[k, j] = a0
 
