@@ -20,6 +20,16 @@ from numba import njit
 from hydro.solver.layout import NG
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def node_mass(density, volume, k, j):
+    """Mass (g, per radian or per cm) of node (k, j): a quarter of each of its four cells'
+    (ghost cells included)."""
+    return 0.25 * (density[k - 1, j - 1] * volume[k - 1, j - 1]
+                   + density[k - 1, j] * volume[k - 1, j]
+                   + density[k, j] * volume[k, j]
+                   + density[k, j - 1] * volume[k, j - 1])
+
+
 @njit(cache=True, error_model="numpy")
 def pdv(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, density0, energy0, pressure, visc,
         volume, area_r, area_z, density1, energy1, nr, nz):
@@ -58,10 +68,7 @@ def accelerate(dt, density0, volume, pressure, visc, area_r, area_z, vel_r0, vel
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
-            mass = 0.25 * (density0[k - 1, j - 1] * volume[k - 1, j - 1]
-                           + density0[k - 1, j] * volume[k - 1, j]
-                           + density0[k, j] * volume[k, j]
-                           + density0[k, j - 1] * volume[k, j - 1])
+            mass = node_mass(density0, volume, k, j)
             step = 0.5 * dt / mass if mass > 0.0 else 0.0  # a node in void stays
             p_ll = pressure[k - 1, j - 1] + visc[k - 1, j - 1]
             p_lr = pressure[k - 1, j] + visc[k - 1, j]

@@ -21,6 +21,7 @@ geometry the only change is that q_r no longer pushes along z nor q_z along r.
 
 from numba import njit
 
+from hydro.solver.lagrange import node_mass
 from hydro.solver.layout import NG
 
 
@@ -65,10 +66,7 @@ def accelerate_directional(dt, density0, volume, pressure, visc_r, visc_z, area_
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
-            mass = 0.25 * (density0[k - 1, j - 1] * volume[k - 1, j - 1]
-                           + density0[k - 1, j] * volume[k - 1, j]
-                           + density0[k, j] * volume[k, j]
-                           + density0[k, j - 1] * volume[k, j - 1])
+            mass = node_mass(density0, volume, k, j)
             step = 0.5 * dt / mass if mass > 0.0 else 0.0  # a node in void keeps its velocity
             force_r = (area_r[k, j] * (pressure[k, j] - pressure[k, j - 1])
                        + area_r[k - 1, j] * (pressure[k - 1, j] - pressure[k - 1, j - 1])

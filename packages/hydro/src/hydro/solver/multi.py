@@ -109,7 +109,7 @@ class MultiMaterialSimulation(Simulation):
 
         Porous materials: at the current α (level 0), or with `update_alpha` the P–α update
         from the start of the step (α^n, P^n) into `alpha1`."""
-        s, ms, m = self.state, self.mat, self.mesh
+        ms, m = self.mat, self.mesh
         for i in range(self.n):
             if i not in self.porous:
                 eos_update_present(int(self.eos_ids[i]), self.eos_params_all[i], frac[i],
@@ -123,6 +123,12 @@ class MultiMaterialSimulation(Simulation):
                                    self.por_params_all[i], frac[i], rho[i], ener[i],
                                    ms.alpha0[i], ms.mat_pressure[i], ms.mat_soundspeed[i],
                                    m.nr, m.nz)
+        self._cell_mixture(frac, rho, ener, density, energy)
+
+    def _cell_mixture(self, frac, rho, ener, density, energy) -> None:
+        """The cell ρ, E, P, c from the materials' (`mix_cells`), c with the strength
+        materials' elastic sound speed."""
+        s, ms, m = self.state, self.mat, self.mesh
         mix_cells(frac, rho, ener, ms.mat_pressure, ms.mat_soundspeed, self.n, density, energy,
                   s.pressure, s.soundspeed, m.nr, m.nz)
         if self.strength is not None:
@@ -154,10 +160,7 @@ class MultiMaterialSimulation(Simulation):
                                          ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr, m.nz)
         if opened:
             self.spall_cells += opened
-            mix_cells(ms.frac0, ms.rho0, ms.ener0, ms.mat_pressure, ms.mat_soundspeed, n,
-                      s.density0, s.energy0, s.pressure, s.soundspeed, m.nr, m.nz)
-            if self.strength is not None:  # as in `_mix`: the strength's sound speed too
-                self.strength.soundspeed(ms.frac0, ms.rho0, ms.mat_soundspeed, s.soundspeed, m)
+            self._cell_mixture(ms.frac0, ms.rho0, ms.ener0, s.density0, s.energy0)
 
     # ---- one step -------------------------------------------------------------------------
     def step(self, t_target: float) -> float:
@@ -242,62 +245,42 @@ class MultiMaterialSimulation(Simulation):
         classify(ms.frac1, n, ms.owner)
         reconstruct(ms.frac1, n + 1, ms.owner, ms.line_a, ms.line_b, ms.line_d)
         lines = (ms.line_a, ms.line_b, ms.line_d, ms.owner)
-        if along_r:
-            material_fluxes_r(s.vol_flux_r, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n,
-                              ms.vflux_r, ms.mflux_r, ms.eflux_r, s.mass_flux_r,
-                              s.energy_flux_r, nr, self.slope)
-            outflow_ghost_fluxes_r(s.vol_flux_r, ms.vflux_r, ms.mflux_r, ms.eflux_r,
-                                   s.mass_flux_r, s.energy_flux_r, n, bc, nr, nz)
-            diag.boundary_advection_r(s.mass_flux_r, s.energy_flux_r, s.vel_r1, s.vel_z1, nr,
-                                      nz, self.stats.boundary)
-            for i in self.porous:
-                alpha_fluxes_r(s.vol_flux_r, ms.vflux_r[i], ms.mflux_r[i], ms.alpha1[i],
-                               ms.rho1[i], ms.owner, s.pre_vol, i, ms.aflux_r[i], nr, nz,
-                               self.slope)
-                alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, ms.aflux_r[i], 0, 1,
-                           ms.work_a[i], nr, nz)
-            if self.strength is not None:
-                self.strength.remap(True, s.vol_flux_r, ms.frac1, ms.rho1, s.pre_vol,
-                                    ms.mflux_r, m)
-            material_update(ms.frac1, ms.rho1, ms.ener1, s.pre_vol, s.post_vol, ms.vflux_r,
-                            ms.mflux_r, ms.eflux_r, 0, 1, n, self.ref_density, ms.work_v,
-                            ms.work_m, ms.work_e, s.density1, s.energy1, nr, nz)
-            self._alpha_after_sweep()
-            bnd.halo_cells(s.density1, nr, nz, bc)
-            bnd.halo_faces_r(s.mass_flux_r, nr, bc)
-            node_masses_r(s.mass_flux_r, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
-                          s.node_mass_post, nr, nz)
-            for vel in (s.vel_r1, s.vel_z1):
-                advect_velocity_r(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
+        if along_r:  # face (k, j) is the low face of cell (k, j); (dk, dj) to its high face
+            vol_flux, vf, mf, ef, af = (s.vol_flux_r, ms.vflux_r, ms.mflux_r, ms.eflux_r,
+                                        ms.aflux_r)
+            mass_flux, energy_flux, n_along, dk, dj = s.mass_flux_r, s.energy_flux_r, nr, 0, 1
+            fluxes, ghost_fluxes, advected, alpha_fluxes, halo_faces, node_masses, advect = (
+                material_fluxes_r, outflow_ghost_fluxes_r, diag.boundary_advection_r,
+                alpha_fluxes_r, bnd.halo_faces_r, node_masses_r, advect_velocity_r)
         else:
-            material_fluxes_z(s.vol_flux_z, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n,
-                              ms.vflux_z, ms.mflux_z, ms.eflux_z, s.mass_flux_z,
-                              s.energy_flux_z, nz, self.slope)
-            outflow_ghost_fluxes_z(s.vol_flux_z, ms.vflux_z, ms.mflux_z, ms.eflux_z,
-                                   s.mass_flux_z, s.energy_flux_z, n, bc, nr, nz)
-            diag.boundary_advection_z(s.mass_flux_z, s.energy_flux_z, s.vel_r1, s.vel_z1, nr,
-                                      nz, self.stats.boundary)
-            for i in self.porous:
-                alpha_fluxes_z(s.vol_flux_z, ms.vflux_z[i], ms.mflux_z[i], ms.alpha1[i],
-                               ms.rho1[i], ms.owner, s.pre_vol, i, ms.aflux_z[i], nr, nz,
-                               self.slope)
-                alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, ms.aflux_z[i], 1, 0,
-                           ms.work_a[i], nr, nz)
-            if self.strength is not None:
-                self.strength.remap(False, s.vol_flux_z, ms.frac1, ms.rho1, s.pre_vol,
-                                    ms.mflux_z, m)
-            material_update(ms.frac1, ms.rho1, ms.ener1, s.pre_vol, s.post_vol, ms.vflux_z,
-                            ms.mflux_z, ms.eflux_z, 1, 0, n, self.ref_density, ms.work_v,
-                            ms.work_m, ms.work_e, s.density1, s.energy1, nr, nz)
-            self._alpha_after_sweep()
-            bnd.halo_cells(s.density1, nr, nz, bc)
-            bnd.halo_faces_z(s.mass_flux_z, nz, bc)
-            node_masses_z(s.mass_flux_z, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
-                          s.node_mass_post, nr, nz)
-            for vel in (s.vel_r1, s.vel_z1):
-                advect_velocity_z(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
+            vol_flux, vf, mf, ef, af = (s.vol_flux_z, ms.vflux_z, ms.mflux_z, ms.eflux_z,
+                                        ms.aflux_z)
+            mass_flux, energy_flux, n_along, dk, dj = s.mass_flux_z, s.energy_flux_z, nz, 1, 0
+            fluxes, ghost_fluxes, advected, alpha_fluxes, halo_faces, node_masses, advect = (
+                material_fluxes_z, outflow_ghost_fluxes_z, diag.boundary_advection_z,
+                alpha_fluxes_z, bnd.halo_faces_z, node_masses_z, advect_velocity_z)
+        fluxes(vol_flux, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n, vf, mf, ef,
+               mass_flux, energy_flux, n_along, self.slope)
+        ghost_fluxes(vol_flux, vf, mf, ef, mass_flux, energy_flux, n, bc, nr, nz)
+        advected(mass_flux, energy_flux, s.vel_r1, s.vel_z1, nr, nz, self.stats.boundary)
+        for i in self.porous:
+            alpha_fluxes(vol_flux, vf[i], mf[i], ms.alpha1[i], ms.rho1[i], ms.owner, s.pre_vol,
+                         i, af[i], nr, nz, self.slope)
+            alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, af[i], dk, dj,
+                       ms.work_a[i], nr, nz)
+        if self.strength is not None:
+            self.strength.remap(along_r, vol_flux, ms.frac1, ms.rho1, s.pre_vol, mf, m)
+        material_update(ms.frac1, ms.rho1, ms.ener1, s.pre_vol, s.post_vol, vf, mf, ef, dk, dj,
+                        n, self.ref_density, ms.work_v, ms.work_m, ms.work_e, s.density1,
+                        s.energy1, nr, nz)
+        self._alpha_after_sweep()
+        bnd.halo_cells(s.density1, nr, nz, bc)
+        halo_faces(mass_flux, n_along, bc)
+        node_masses(mass_flux, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
+                    s.node_mass_post, nr, nz)
+        for vel in (s.vel_r1, s.vel_z1):
+            advect(vel, s.node_flux, s.node_mass_pre, s.node_mass_post, s.mom_flux, s.ke_flux,
+                   s.ke_lost, nr, nz, self.slope)
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_mixed(s.ke_lost, s.density1, s.post_vol, ms.frac1, ms.ener1,
                                          n, s.ke_flux, s.energy1, nr, nz)

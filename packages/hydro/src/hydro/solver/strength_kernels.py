@@ -33,6 +33,7 @@ import math
 from numba import njit
 
 from hydro.materials.layout import S_RR, S_RZ, S_TT, S_ZZ
+from hydro.solver.lagrange import node_mass
 from hydro.solver.layout import AXIS, NG, R_MAX, R_MIN, REFLECT, TINY, Z_MAX, Z_MIN
 
 # ---- rows of the cell `rate` array ------------------------------------------------------------
@@ -220,10 +221,7 @@ def stress_forces(dt, density0, volume, cell_s, area_r, dr, dz, vel_r1, vel_z1, 
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
-            mass = 0.25 * (density0[k - 1, j - 1] * volume[k - 1, j - 1]
-                           + density0[k - 1, j] * volume[k - 1, j]
-                           + density0[k, j] * volume[k, j]
-                           + density0[k, j - 1] * volume[k, j - 1])
+            mass = node_mass(density0, volume, k, j)
             step = dt / mass if mass > 0.0 else 0.0  # a node in void keeps its velocity
             r1, z1 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j - 1, 1, 1)
             r2, z2 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j, -1, 1)
