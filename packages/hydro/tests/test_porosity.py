@@ -211,3 +211,29 @@ def test_newton_update_agrees_with_bracketed_solve_across_the_paper_box():
         assert 1.0 <= a1 <= m.initial_alpha
         assert a1 == pytest.approx(a2, rel=1e-11)
         assert p1 == pytest.approx(p2, rel=1e-9, abs=1e-12 * solid.bulk_modulus)
+
+
+@pytest.mark.parametrize("start", ["elastic", "at_alpha0"])
+def test_small_elastic_increment_matches_bracketed_solve(start):
+    """The one-Newton-step exit for small elastic increments (module doc) against the bracketed
+    Illinois solve, with pressure changes of 1e-2 to 7e2 dyne/cm² (the exit takes steps up to
+    1e-9 K0 = 750 dyne/cm²): α to round-off, P to that of P̄ ≈ K0 μ (the old Newton is no closer)."""
+    rng = np.random.default_rng(3)
+    for dp_scale in (1e-2, 1e1, 1e2, 7e2):
+        for _ in range(40):
+            e = rng.uniform(0.0, 1e9)
+            if start == "elastic":  # a consistent old state below Pe, elastically unloaded
+                a_old = pa.elastic_alpha(PP, A0, 0.0, rng.uniform(1e3, 2e8), 64)
+                rho_old = SOLID.rho0 / a_old * (1 + rng.uniform(-1e-4, 1e-4))
+                p_old = pa.porous_pressure(AL.eos_id, AL.eos_params, PP, rho_old, e, a_old)
+            else:  # on the flat part at α0, P = 0, about to be loaded
+                a_old, p_old = A0, 0.0
+                rho_old = POR.rho_p * (1 - e * SOLID.gamma0 * SOLID.rho0 / K0)
+            lowest = -1.0 if start == "elastic" else 0.0
+            rho = rho_old * (1 + 10 * dp_scale / K0 * rng.uniform(lowest, 1.0))
+            a1, p1 = _update(rho, e, a_old, p_old)
+            a2 = pa._alpha_bracketed(AL.eos_id, AL.eos_params, PP, rho, e, a_old, p_old)
+            p2 = pa.porous_pressure(AL.eos_id, AL.eos_params, PP, rho, e, a2)
+            assert 1.0 <= a1 <= A0
+            assert a1 == pytest.approx(a2, rel=2e-15)
+            assert p1 == pytest.approx(p2, rel=1e-14, abs=4e-15 * K0)  # μ to ~18 ulps

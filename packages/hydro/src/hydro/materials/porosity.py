@@ -30,6 +30,17 @@ monotone scalar equation (its derivative is α + dα/dP·(P − ρ_s ∂P̄/∂�
 of the rate form), bracketed between P̄(ρ, E) (α = 1) and P̄(α0ρ, E)/α0 (α = α0) and solved by
 the Illinois method. Tension (P < 0) re-opens nothing beyond α0. α = 1 for P ≥ Ps.
 
+Most cells of a run (the porous material at rest ahead of the waves, or ringing at a few
+dyne/cm²) change their pressure by a tiny fraction of K0 = ρ0 cs² in a step. Newton from
+P_old (`update_alpha`) then ends after its first step s when |s| ≤ 1e-9 K0, both pressures are
+below Pe (only the elastic branch, which is smooth there) and the new α is inside (1, α0): the
+error Newton leaves after a step is ≈ s² f''/(2f'), and f''/f' is of order 10/K0 on the elastic
+branch, so the pressure is then within ~1e-17 K0 of the root (the convergence tolerance is
+1e-16 K0) and α (first order in s) within round-off — a second iteration would only confirm it.
+A start at α0 with P ≥ 0 whose pressure has to rise starts on the elastic branch's slope (the
+one-sided derivative in the direction it moves), as one on the crush curve starts on the
+compaction slope.
+
 Guard α0 → 1: with α0 − 1 ≤ `layout.ALPHA0_MIN_DISTENSION` the material is treated as fully
 dense (α ≡ 1, P = P̄(ρ, E)) and h ≡ 1, avoiding the 0/0 in h.
 """
@@ -57,6 +68,8 @@ _NEWTON_ITER = 60
 _NEWTON_STEP_TOL = 1.0e-7
 _REL_TOL = 1.0e-15
 _ABS_TOL = 1.0e-16  # × K0: a bracket width of ~1e-4 dyne/cm² for aluminium
+#: × K0: a first Newton step this small on the elastic branch ends the update (module doc)
+_ONE_STEP_TOL = 1.0e-9
 
 
 @njit(cache=True, inline="always")
@@ -271,17 +284,23 @@ def update_alpha(eos_id, ep, pp, rho, e, alpha_old, p_old):
     p = p_old
     r_prev = np.inf
     k1_old = dalpha_dp_elastic(pp, alpha_old)
+    a0 = pp[PA_ALPHA0]
+    pe = pp[PA_PE]
     for _ in range(_NEWTON_ITER):
         a, da = _alpha_and_slope(pp, p, alpha_old, k1_old, p_old)
         pb, dpb, _ = pressure_derivatives(eos_id, ep, a * rho, e)
         r = a * p - pb
         if r == 0.0:
             return a
+        first = p == p_old
         if r < 0.0:
             lo = p
-            if p == p_old and p > pp[PA_PE] and a >= alpha_max(pp, p) * (1.0 - 1.0e-12):
+            if first and p > pe and a >= alpha_max(pp, p) * (1.0 - 1.0e-12):
                 # on the crush curve and the pressure has to rise: start on the compaction branch
                 da = dalpha_dp_compaction(pp, p)
+            elif first and a >= a0 and 0.0 <= p < pe:
+                # at α0 (P ≥ 0) and the pressure has to rise: start on the elastic branch
+                da = k1_old
         else:
             hi = p
         d = a + da * (p - rho * dpb)
@@ -294,6 +313,11 @@ def update_alpha(eos_id, ep, pp, rho, e, alpha_old, p_old):
                 # α to first order in the (tiny) last step; P follows α exactly
                 return _clip_alpha(pp, a - da * step)
             p_new = p - step
+            if first and abs(step) <= _ONE_STEP_TOL * pp[PA_K0] and max(p, p_new) < pe:
+                a_new = a - da * step
+                if 1.0 < a_new < a0:
+                    # a small elastic increment (module doc): converged after this one step
+                    return a_new
         bracketed = np.isfinite(lo) and np.isfinite(hi)
         if not (lo < p_new < hi) or (bracketed and abs(r) > 0.5 * r_prev):
             # Newton left the bracket or stalls (the kinks of α(P) at Pe and where the elastic
