@@ -193,7 +193,7 @@ def _mixed_cell(frac0, rho0, ener0, mat_p, mat_c, pressure, visc_work, v0, chang
             ener1[m, k, j] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _empty_cell(frac0, frac1, rho1, ener1, ref_density, n, k, j, v0, change):
     """A cell of void only (no material trace): what `_mixed_cell` does there, without the
     closure — the void takes the whole change, absent materials keep their reference state.
