@@ -105,12 +105,14 @@ def boundary_forces(dt, pressure, visc, vol_flux_r, vol_flux_z, area_r, area_z, 
 
 @njit(cache=True, error_model="numpy")
 def boundary_forces_directional(dt, pressure, visc_r, visc_z, vol_flux_r, vol_flux_z, volume,
-                                area_r, area_z, dr, nr, nz, out):
+                                area_r, area_z, dr, free, nr, nz, out):
     """As `boundary_forces`, for the uniaxial q_r, q_z of `lagrange_directional`.
 
     On the r-sides the boundary cell's q_r acts through the area at its centre, A_c = V/Δr
     (its work is q_r A_c ū Δt with ū Δt = swept volume / face area); on the z-sides q_z acts
     through the z-face area like the pressure. P works through the side faces as before.
+    A side face acts with the share of its two nodes that are not free-surface nodes
+    (`free` = 1 there, `free_surface`): vacuum beyond a free node does no work.
     """
     for i_k in range(nz):
         k = NG + i_k
@@ -118,14 +120,18 @@ def boundary_forces_directional(dt, pressure, visc_r, visc_z, vol_flux_r, vol_fl
             a_c = volume[k, j_cell] / dr
             a_f = area_r[k, j_face]
             swept = vol_flux_r[k, j_face]
+            share = sign * (1.0 - 0.5 * (free[k, j_face] + free[k + 1, j_face]))
             q_work = visc_r[k, j_cell] * a_c * swept / a_f if a_f > 0.0 else 0.0
-            out[WORK_IN] += sign * (pressure[k, j_cell] * swept + q_work)
-            out[MOMENTUM_R_IN] += sign * dt * (pressure[k, j_cell] * a_f
-                                               + visc_r[k, j_cell] * a_c)
+            out[WORK_IN] += share * (pressure[k, j_cell] * swept + q_work)
+            out[MOMENTUM_R_IN] += share * dt * (pressure[k, j_cell] * a_f
+                                                + visc_r[k, j_cell] * a_c)
     for i_j in range(nr):
         j = NG + i_j
         lo, hi = NG, NG + nz - 1
-        p_lo, p_hi = pressure[lo, j] + visc_z[lo, j], pressure[hi, j] + visc_z[hi, j]
+        s_lo = 1.0 - 0.5 * (free[NG, j] + free[NG, j + 1])
+        s_hi = 1.0 - 0.5 * (free[NG + nz, j] + free[NG + nz, j + 1])
+        p_lo = s_lo * (pressure[lo, j] + visc_z[lo, j])
+        p_hi = s_hi * (pressure[hi, j] + visc_z[hi, j])
         out[WORK_IN] += p_lo * vol_flux_z[NG, j] - p_hi * vol_flux_z[NG + nz, j]
         out[MOMENTUM_Z_IN] += dt * (p_lo * area_z[NG, j] - p_hi * area_z[NG + nz, j])
 

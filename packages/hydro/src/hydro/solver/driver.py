@@ -73,6 +73,9 @@ class Simulation:
         self.max_steps = scene.time.max_steps
         self.stats = RunStats()
         self._cell = np.zeros(2, dtype=np.int64)
+        #: 1 on the boundary nodes that are free surfaces this step (`free_surface`; only the
+        #: multi-material path marks any), 0 elsewhere
+        self.free_nodes = np.zeros_like(self.state.vel_r0)
         self.inflow = Inflow(scene, self.mesh, inflow)  # profiles: hydro.solver.inflow
         self._initialise()
 
@@ -123,8 +126,8 @@ class Simulation:
         volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                       s.vol_flux_r, s.vol_flux_z)
         diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
-                                         s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr, nr,
-                                         nz, self.stats.boundary)
+                                         s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr,
+                                         self.free_nodes, nr, nz, self.stats.boundary)
         r_first = self.stats.steps % 2 == 0
         self._sweep(along_r=r_first, first=True)
         self._sweep(along_r=not r_first, first=False)

@@ -12,7 +12,8 @@ P–α porous materials carry their distension α: advanced with the pressure af
 predictor and the corrector (`porous_update`), remapped with their material (`alpha_remap`).
 At the end of every step a material below its tension limit opens into void (`tension`).
 Outflow sides let material out but only void in (`void_inflow`); their ghost cells move
-along the side what the boundary cells move (`ghost_fluxes`).
+along the side what the boundary cells move (`ghost_fluxes`); where their boundary moves into
+the grid it is a free surface in the Lagrangian step (`free_surface`).
 Single-material scenes without void or porosity never come here (`select.build_simulation`).
 """
 
@@ -29,6 +30,7 @@ from hydro.solver.alpha_remap import alpha_fluxes_r, alpha_fluxes_z, alpha_from_
 from hydro.solver.driver import Simulation
 from hydro.solver.eos_update import eos_update_present
 from hydro.solver.errors import SolverError
+from hydro.solver.free_surface import free_surface_nodes, receding_nodes
 from hydro.solver.ghost_fluxes import outflow_ghost_fluxes_r, outflow_ghost_fluxes_z
 from hydro.solver.interface import classify, reconstruct
 from hydro.solver.lagrange_directional import accelerate_directional
@@ -75,6 +77,8 @@ class MultiMaterialSimulation(Simulation):
         self.tension_limit = tension_limits(materials)
         #: material cells opened into void by the tension cutoff so far
         self.spall_cells = 0
+        #: the cell deviator `free_surface_nodes` reads when there is no strength (never used)
+        self._no_stress = np.zeros((4, 1, 1))
         super().__init__(scene, materials[0], kinetic_energy_fix)
 
     # ---- set-up ---------------------------------------------------------------------------
@@ -175,6 +179,8 @@ class MultiMaterialSimulation(Simulation):
         dt, dt_allowed = self._timestep(t_target)
         for i in self.porous:
             ms.pres_old[i][:] = ms.mat_pressure[i]  # P^n, consistent with α^n (`_check`)
+        free = receding_nodes(s.vel_r0, s.vel_z0, s.density0, m.volume, bc, self.free_nodes,
+                              nr, nz)
         classify(ms.frac0, n, ms.owner)
         work = (ms.owner, ms.change, ms.strain_r, ms.strain_z)
         pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
@@ -193,6 +199,12 @@ class MultiMaterialSimulation(Simulation):
             self.strength.forces(dt, s.density0, m, s.vel_r1, s.vel_z1)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0)
+        if free:  # receding boundary nodes of outflow sides: vacuum beyond (`free_surface`)
+            with_stress = self.strength is not None
+            free_surface_nodes(dt, self.free_nodes, s.density0, m.volume, s.pressure, s.visc_r,
+                               s.visc_z, self.strength.cell if with_stress else self._no_stress,
+                               with_stress, m.area_r, m.area_z, m.dr, m.dz, s.vel_r0, s.vel_z0,
+                               s.vel_r1, s.vel_z1, nr, nz)
         pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0, ms.rho0, ms.ener0,
                   ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z, m.volume,
                   m.area_r, m.area_z, m.dr, self.ref_density, *work, ms.frac1, ms.rho1,
@@ -205,8 +217,8 @@ class MultiMaterialSimulation(Simulation):
         volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                       s.vol_flux_r, s.vol_flux_z)
         diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
-                                         s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr, nr,
-                                         nz, self.stats.boundary)
+                                         s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr,
+                                         self.free_nodes, nr, nz, self.stats.boundary)
         r_first = self.stats.steps % 2 == 0
         self._sweep(along_r=r_first, first=True)
         self._sweep(along_r=not r_first, first=False)

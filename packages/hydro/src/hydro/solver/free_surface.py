@@ -1,0 +1,141 @@
+"""Outflow sides of a multi-material run: where the flow turns inward, the side is vacuum.
+
+An outflow side copies its boundary cell into the ghost cells (zero gradient) and gives the
+boundary node its first interior neighbour's velocity, so waves and material leave as if the
+material went on beyond the grid. What comes in through such a side is void (`void_inflow`):
+where the boundary moves into the grid the material recedes from the side and leaves vacuum
+behind it. The Lagrangian step sees the same vacuum here: a boundary node (corners excepted)
+whose velocity at the start of the step points into the grid, and next to which the interior
+cells carry mass, is moved by its own momentum equation with nothing beyond the side — no
+pressure, viscosity, deviatoric stress or mass in the ghost cells — instead of copying its
+neighbour (`receding_nodes`, `free_surface_nodes`). The pressure of a receding boundary cell
+then pushes its boundary node outward, as a free surface's does; a material at zero pressure
+receding from a side (a translating block's trailing face) moves on with its own velocity, as
+with the copy. Nodes moving outward keep the copy, so outflow is unchanged. The outside does
+no work through the faces of these nodes (`diagnostics.boundary_forces_directional` weighs
+each side face by the share of its two nodes that copy).
+
+Why: with the copy, a receding boundary cell kept the pressure of material beyond the side
+(the transmissive ghost) while void came in through its face, and the void-first closure
+(`mixed_lagrange`) closed that void at the cell's full pressure every step — the nodes'
+kinetic energy turned into heat, a pump driven by the copied velocities. In the flyer plate
+the outermost column (r = 1.575 cm, where the case wall and the aluminium move back in after
+the impact) heated its aluminium from 6e10 to 2e11 erg/g (c = 1.4–1.9e6 cm/s) and set the
+time step from 3 µs on: 1,407 steps at 64 × 488 and the high speed, 814 with this rule.
+
+Node layout as in `layout`: r-side nodes (k, NG) and (k, NG + nr), z-side nodes (NG, j) and
+(NG + nz, j); the cells around node (k, j) are (k − 1, j − 1), (k − 1, j), (k, j − 1), (k, j).
+"""
+
+from numba import njit
+
+from hydro.solver.layout import NG, OUTFLOW, R_MAX, R_MIN, Z_MAX, Z_MIN
+from hydro.solver.strength_kernels import _gradient
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _inside(k, j, nr, nz):
+    return 1.0 if NG <= k < NG + nz and NG <= j < NG + nr else 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _interior_mass(density, volume, k, j, nr, nz):
+    """A quarter of the mass (g) of the interior cells around node (k, j)."""
+    mass = 0.0
+    for kc, jc in ((k - 1, j - 1), (k - 1, j), (k, j - 1), (k, j)):
+        mass += _inside(kc, jc, nr, nz) * density[kc, jc] * volume[kc, jc]
+    return 0.25 * mass
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _mark(free, k, j, inward, density, volume, nr, nz):
+    if inward and _interior_mass(density, volume, k, j, nr, nz) > 0.0:
+        free[k, j] = 1.0
+        return 1
+    return 0
+
+
+@njit(cache=True, error_model="numpy")
+def receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz):
+    """free[k, j] = 1 on the outflow sides' boundary nodes (corners excepted) whose velocity
+    points into the grid and that carry mass, 0 on the other boundary nodes; returns how many
+    are marked. `vel_r`, `vel_z` (cm/s) the start-of-step node velocities, `density` (g/cm³)
+    the cells'."""
+    count = 0
+    j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
+    for k in range(k0 + 1, k1):
+        free[k, j0] = 0.0
+        free[k, j1] = 0.0
+        if bc[R_MIN] == OUTFLOW:
+            count += _mark(free, k, j0, vel_r[k, j0] > 0.0, density, volume, nr, nz)
+        if bc[R_MAX] == OUTFLOW:
+            count += _mark(free, k, j1, vel_r[k, j1] < 0.0, density, volume, nr, nz)
+    for j in range(j0 + 1, j1):
+        free[k0, j] = 0.0
+        free[k1, j] = 0.0
+        if bc[Z_MIN] == OUTFLOW:
+            count += _mark(free, k0, j, vel_z[k0, j] > 0.0, density, volume, nr, nz)
+        if bc[Z_MAX] == OUTFLOW:
+            count += _mark(free, k1, j, vel_z[k1, j] < 0.0, density, volume, nr, nz)
+    return count
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress, area_r,
+               area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz):
+    """u^{n+1} of node (k, j) as `accelerate_directional` and `stress_forces` give it, with
+    every ghost cell around it empty (no mass, pressure, viscosity or stress)."""
+    w_ll = _inside(k - 1, j - 1, nr, nz)
+    w_lr = _inside(k - 1, j, nr, nz)
+    w_ul = _inside(k, j - 1, nr, nz)
+    w_ur = _inside(k, j, nr, nz)
+    mass = _interior_mass(density0, volume, k, j, nr, nz)
+    force_r = (area_r[k, j] * (w_ur * pressure[k, j] - w_ul * pressure[k, j - 1])
+               + area_r[k - 1, j] * (w_lr * pressure[k - 1, j]
+                                     - w_ll * pressure[k - 1, j - 1])
+               + (w_ur * volume[k, j] * visc_r[k, j] - w_ul * volume[k, j - 1] * visc_r[k, j - 1]
+                  + w_lr * volume[k - 1, j] * visc_r[k - 1, j]
+                  - w_ll * volume[k - 1, j - 1] * visc_r[k - 1, j - 1]) / dr)
+    p_ll = w_ll * (pressure[k - 1, j - 1] + visc_z[k - 1, j - 1])
+    p_lr = w_lr * (pressure[k - 1, j] + visc_z[k - 1, j])
+    p_ul = w_ul * (pressure[k, j - 1] + visc_z[k, j - 1])
+    p_ur = w_ur * (pressure[k, j] + visc_z[k, j])
+    force_z = area_z[k, j] * (p_ur - p_lr) + area_z[k, j - 1] * (p_ul - p_ll)
+    u = vel_r0[k, j] - 0.5 * dt / mass * force_r
+    w = vel_z0[k, j] - 0.5 * dt / mass * force_z
+    if with_stress:
+        r1, z1 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j - 1, 1, 1)
+        r2, z2 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j, -1, 1)
+        r3, z3 = _gradient(cell_s, volume, area_r, dr, dz, k, j - 1, 1, -1)
+        r4, z4 = _gradient(cell_s, volume, area_r, dr, dz, k, j, -1, -1)
+        u -= dt / mass * (w_ll * r1 + w_lr * r2 + w_ul * r3 + w_ur * r4)
+        w -= dt / mass * (w_ll * z1 + w_lr * z2 + w_ul * z3 + w_ur * z4)
+    vel_r1[k, j] = u
+    vel_z1[k, j] = w
+
+
+@njit(cache=True, error_model="numpy")
+def free_surface_nodes(dt, free, density0, volume, pressure, visc_r, visc_z, cell_s,
+                       with_stress, area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1,
+                       nr, nz):
+    """u^{n+1} (cm/s) of the marked boundary nodes (`receding_nodes`) by their own momentum
+    equation with vacuum beyond the side (`_free_node`; `cell_s` the cell deviator, read only
+    with `with_stress`), and of the ghost nodes beyond each, which copy it. Call after the
+    node halo of u^{n+1}, which gave them their neighbours' velocities."""
+    j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
+    for k in range(k0 + 1, k1):
+        for j, step in ((j0, -1), (j1, 1)):
+            if free[k, j] > 0.0:
+                _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress,
+                           area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz)
+                for i in range(1, NG + 1):
+                    vel_r1[k, j + step * i] = vel_r1[k, j]
+                    vel_z1[k, j + step * i] = vel_z1[k, j]
+    for j in range(j0 + 1, j1):
+        for k, step in ((k0, -1), (k1, 1)):
+            if free[k, j] > 0.0:
+                _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress,
+                           area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz)
+                for i in range(1, NG + 1):
+                    vel_r1[k + step * i, j] = vel_r1[k, j]
+                    vel_z1[k + step * i, j] = vel_z1[k, j]
