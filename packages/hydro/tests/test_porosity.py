@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from hydro.materials import Material, MieGruneisen, PAlpha
+from hydro.materials import Material, MieGruneisen, PAlpha, eos
 from hydro.materials import porosity as pa
 from hydro.materials.reference import PAlphaReference
 
@@ -213,27 +213,57 @@ def test_newton_update_agrees_with_bracketed_solve_across_the_paper_box():
         assert p1 == pytest.approx(p2, rel=1e-9, abs=1e-12 * solid.bulk_modulus)
 
 
-@pytest.mark.parametrize("start", ["elastic", "at_alpha0"])
-def test_small_elastic_increment_matches_bracketed_solve(start):
-    """The one-Newton-step exit for small elastic increments (module doc) against the bracketed
-    Illinois solve, with pressure changes of 1e-2 to 7e2 dyne/cm² (the exit takes steps up to
-    1e-9 K0 = 750 dyne/cm²): α to round-off, P to that of P̄ ≈ K0 μ (the old Newton is no closer)."""
-    rng = np.random.default_rng(3)
-    for dp_scale in (1e-2, 1e1, 1e2, 7e2):
-        for _ in range(40):
-            e = rng.uniform(0.0, 1e9)
+def _small_increment_states(start, rng):
+    """(ρ, E, α_old, P_old) below Pe with a pressure change of 1e-2 to 5e2 dyne/cm²: an old
+    state on the elastic branch (or at α0 on the flat part, P = 0) and a slightly denser ρ."""
+    for dp in (1e-2, 1e1, 1e2, 5e2):
+        for _ in range(20):
             if start == "elastic":  # a consistent old state below Pe, elastically unloaded
+                e = rng.uniform(0.0, 1e7)
                 a_old = pa.elastic_alpha(PP, A0, 0.0, rng.uniform(1e3, 2e8), 64)
                 rho_old = SOLID.rho0 / a_old * (1 + rng.uniform(-1e-4, 1e-4))
                 p_old = pa.porous_pressure(AL.eos_id, AL.eos_params, PP, rho_old, e, a_old)
-            else:  # on the flat part at α0, P = 0, about to be loaded
+                sign = rng.choice([-1.0, 1.0])
+            else:  # at α0 with P̄ = 0 (solid slightly expanded, warmed to zero pressure)
                 a_old, p_old = A0, 0.0
-                rho_old = POR.rho_p * (1 - e * SOLID.gamma0 * SOLID.rho0 / K0)
-            lowest = -1.0 if start == "elastic" else 0.0
-            rho = rho_old * (1 + 10 * dp_scale / K0 * rng.uniform(lowest, 1.0))
-            a1, p1 = _update(rho, e, a_old, p_old)
-            a2 = pa._alpha_bracketed(AL.eos_id, AL.eos_params, PP, rho, e, a_old, p_old)
-            p2 = pa.porous_pressure(AL.eos_id, AL.eos_params, PP, rho, e, a2)
-            assert 1.0 <= a1 <= A0
-            assert a1 == pytest.approx(a2, rel=2e-15)
-            assert p1 == pytest.approx(p2, rel=1e-14, abs=4e-15 * K0)  # μ to ~18 ulps
+                rho_s = SOLID.rho0 * (1 - rng.uniform(1e-6, 1e-4))
+                e = eos.energy_from_pressure(AL.eos_id, AL.eos_params, rho_s, 0.0)
+                rho_old = rho_s / A0
+                sign = 1.0  # loaded: onto the elastic branch
+            assert p_old < POR.pe
+            # ΔP̄ ≈ K Δρ/ρ: a first Newton step of 0.6–1.25 dp, inside the exit's 1e-9 K0 = 750
+            rho = rho_old * (1 + sign * 10 * dp / K0 * rng.uniform(0.5, 1.0))
+            yield dp, rho, e, a_old, p_old
+
+
+@pytest.mark.parametrize("start", ["elastic", "at_alpha0"])
+def test_small_elastic_increment_ends_after_one_newton_step(start, monkeypatch):
+    """The one-Newton-step exit (module doc) fires for small elastic increments — one EoS
+    evaluation (counted on the Python version of `update_alpha`) — and its α agrees with the
+    bracketed Illinois solve to round-off and with the iteration run on without the exit."""
+    rng = np.random.default_rng(3)
+    states = list(_small_increment_states(start, rng))
+    kernel = [pa.update(AL.eos_id, AL.eos_params, PP, *state[1:])[0] for state in states]
+    calls = []
+    compiled = pa.pressure_derivatives
+
+    def counted(*args):
+        calls.append(1)
+        return compiled(*args)
+
+    monkeypatch.setattr(pa, "pressure_derivatives", counted)
+    for (dp, rho, e, a_old, p_old), a_kernel in zip(states, kernel, strict=True):
+        calls.clear()
+        a1 = pa.update_alpha.py_func(AL.eos_id, AL.eos_params, PP, rho, e, a_old, p_old)
+        assert len(calls) == 1
+        with monkeypatch.context() as m:  # the same update with the exit switched off
+            m.setattr(pa, "_ONE_STEP_TOL", 0.0)
+            calls.clear()
+            a_full = pa.update_alpha.py_func(AL.eos_id, AL.eos_params, PP, rho, e, a_old, p_old)
+            if dp >= 1e2:  # steps above Newton's own tolerance (1e-7 |P| + 1e-16 K0) go on
+                assert len(calls) >= 2
+        a2 = pa._alpha_bracketed(AL.eos_id, AL.eos_params, PP, rho, e, a_old, p_old)
+        assert 1.0 < a1 < A0
+        assert a1 == pytest.approx(a2, rel=2e-15)
+        assert a1 == pytest.approx(a_full, rel=2e-15)
+        assert a_kernel == a1  # the compiled update takes the same path

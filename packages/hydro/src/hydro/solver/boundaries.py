@@ -40,39 +40,46 @@ def halo_cells(a, nr, nz, bc):
 
 
 @njit(cache=True, error_model="numpy")
-def _boundary_node(kind, parity, own, interior, ghost):
+def _boundary_node(kind, parity, own, interior, ghost, keep):
     """Value of a boundary node of kind `kind`: `own` its current value, `interior` the first
-    interior node's, `ghost` the first ghost node's (the prescribed value on inflow sides)."""
+    interior node's, `ghost` the first ghost node's (the prescribed value on inflow sides);
+    an outflow node with `keep` > 0 (a free-surface node, `free_surface`) keeps its own."""
     if kind == OUTFLOW:
-        return interior
+        return own if keep > 0.0 else interior
     if kind == INFLOW:
         return ghost
     return 0.0 if parity < 0 else own
 
 
 @njit(cache=True, error_model="numpy")
-def halo_nodes(u, nr, nz, bc, parity_r, parity_z):
+def halo_nodes(u, nr, nz, bc, parity_r, parity_z, keep):
     """Fill the boundary and ghost nodes of node field `u`.
 
     Mirror sides: an odd field is zeroed on the boundary node, ghosts mirror the interior.
     Outflow sides: the boundary node and its ghosts take the first interior node's value, so
     the boundary moves with the flow next to it (with copied ghost cells its pressure force
-    vanishes and it would hold an arriving shock back like a wall). Inflow sides: the boundary
-    node takes the prescribed velocity of the ghost next to it; the ghosts keep theirs.
+    vanishes and it would hold an arriving shock back like a wall) — except where `keep` > 0
+    (the free-surface nodes of `free_surface`, moved by their own momentum), whose value stays
+    and which their ghosts copy. Inflow sides: the boundary node takes the prescribed velocity
+    of the ghost next to it; the ghosts keep theirs. `keep` is shaped like `u`.
     """
     j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
     for i_k in range(nz + 1):
         k = k0 + i_k
-        u[k, j0] = _boundary_node(bc[R_MIN], parity_r, u[k, j0], u[k, j0 + 1], u[k, j0 - 1])
-        u[k, j1] = _boundary_node(bc[R_MAX], parity_r, u[k, j1], u[k, j1 - 1], u[k, j1 + 1])
+        u[k, j0] = _boundary_node(bc[R_MIN], parity_r, u[k, j0], u[k, j0 + 1], u[k, j0 - 1],
+                                  keep[k, j0])
+        u[k, j1] = _boundary_node(bc[R_MAX], parity_r, u[k, j1], u[k, j1 - 1], u[k, j1 + 1],
+                                  keep[k, j1])
         for i in range(1, NG + 1):
             if bc[R_MIN] != INFLOW:
                 u[k, j0 - i] = u[k, j0] if bc[R_MIN] == OUTFLOW else parity_r * u[k, j0 + i]
             if bc[R_MAX] != INFLOW:
                 u[k, j1 + i] = u[k, j1] if bc[R_MAX] == OUTFLOW else parity_r * u[k, j1 - i]
     for j in range(u.shape[1]):
-        u[k0, j] = _boundary_node(bc[Z_MIN], parity_z, u[k0, j], u[k0 + 1, j], u[k0 - 1, j])
-        u[k1, j] = _boundary_node(bc[Z_MAX], parity_z, u[k1, j], u[k1 - 1, j], u[k1 + 1, j])
+        u[k0, j] = _boundary_node(bc[Z_MIN], parity_z, u[k0, j], u[k0 + 1, j], u[k0 - 1, j],
+                                  keep[k0, j])
+        u[k1, j] = _boundary_node(bc[Z_MAX], parity_z, u[k1, j], u[k1 - 1, j], u[k1 + 1, j],
+                                  keep[k1, j])
         for i in range(1, NG + 1):
             if bc[Z_MIN] != INFLOW:
                 u[k0 - i, j] = u[k0, j] if bc[Z_MIN] == OUTFLOW else parity_z * u[k0 + i, j]

@@ -96,8 +96,8 @@ class Simulation:
         self.inflow.apply(s, self.stats.time)
         bnd.halo_cells(s.density0, nr, nz, bc)
         bnd.halo_cells(s.energy0, nr, nz, bc)
-        bnd.halo_nodes(s.vel_r0, nr, nz, bc, -1.0, 1.0)
-        bnd.halo_nodes(s.vel_z0, nr, nz, bc, 1.0, -1.0)
+        bnd.halo_nodes(s.vel_r0, nr, nz, bc, -1.0, 1.0, self.free_nodes)
+        bnd.halo_nodes(s.vel_z0, nr, nz, bc, 1.0, -1.0, self.free_nodes)
 
     # ---- one step -------------------------------------------------------------------------
     def step(self, t_target: float) -> float:
@@ -118,8 +118,8 @@ class Simulation:
         accelerate_directional(dt, s.density0, m.volume, s.pressure, s.visc_r, s.visc_z,
                                m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                                nr, nz)
-        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0)
-        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0)
+        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
+        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
         pdv_directional(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, s.density0, s.energy0,
                         s.pressure, s.visc_r, s.visc_z, m.volume, m.area_r, m.area_z, m.dr,
                         s.density1, s.energy1, nr, nz)
@@ -175,8 +175,8 @@ class Simulation:
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_nonnegative(s.ke_lost, s.density1, s.post_vol, s.energy1, nr,
                                                nz)
-        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0)
-        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0)
+        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
+        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
 
     def _swap_time_levels(self) -> None:
         s = self.state

@@ -8,7 +8,9 @@ behind it. The Lagrangian step sees the same vacuum here: a boundary node (corne
 whose velocity at the start of the step points into the grid, and next to which the interior
 cells carry mass, is moved by its own momentum equation with nothing beyond the side — no
 pressure, viscosity, deviatoric stress or mass in the ghost cells — instead of copying its
-neighbour (`receding_nodes`, `free_surface_nodes`). The pressure of a receding boundary cell
+neighbour (`receding_nodes`, `free_surface_nodes`), and the node halo keeps its velocity
+through the remap (which advects it like any node) into the next step, where its own
+velocity decides again (`boundaries.halo_nodes`, `keep`). The pressure of a receding boundary cell
 then pushes its boundary node outward, as a free surface's does; a material at zero pressure
 receding from a side (a translating block's trailing face) moves on with its own velocity, as
 with the copy. Nodes moving outward keep the copy, so outflow is unchanged. The outside does
@@ -21,7 +23,7 @@ Why: with the copy, a receding boundary cell kept the pressure of material beyon
 kinetic energy turned into heat, a pump driven by the copied velocities. In the flyer plate
 the outermost column (r = 1.575 cm, where the case wall and the aluminium move back in after
 the impact) heated its aluminium from 6e10 to 2e11 erg/g (c = 1.4–1.9e6 cm/s) and set the
-time step from 3 µs on: 1,407 steps at 64 × 488 and the high speed, 814 with this rule.
+time step from 3 µs on: 1,407 steps at 64 × 488 and the high speed, 816 with this rule.
 
 Node layout as in `layout`: r-side nodes (k, NG) and (k, NG + nr), z-side nodes (NG, j) and
 (NG + nz, j); the cells around node (k, j) are (k − 1, j − 1), (k − 1, j), (k, j − 1), (k, j).
@@ -120,22 +122,16 @@ def free_surface_nodes(dt, free, density0, volume, pressure, visc_r, visc_z, cel
                        nr, nz):
     """u^{n+1} (cm/s) of the marked boundary nodes (`receding_nodes`) by their own momentum
     equation with vacuum beyond the side (`_free_node`; `cell_s` the cell deviator, read only
-    with `with_stress`), and of the ghost nodes beyond each, which copy it. Call after the
-    node halo of u^{n+1}, which gave them their neighbours' velocities."""
+    with `with_stress`). Call before the node halo of u^{n+1}, which keeps these values
+    (`boundaries.halo_nodes` with `keep` = `free`) and copies them into the ghosts."""
     j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
     for k in range(k0 + 1, k1):
-        for j, step in ((j0, -1), (j1, 1)):
+        for j in (j0, j1):
             if free[k, j] > 0.0:
                 _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress,
                            area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz)
-                for i in range(1, NG + 1):
-                    vel_r1[k, j + step * i] = vel_r1[k, j]
-                    vel_z1[k, j + step * i] = vel_z1[k, j]
     for j in range(j0 + 1, j1):
-        for k, step in ((k0, -1), (k1, 1)):
+        for k in (k0, k1):
             if free[k, j] > 0.0:
                 _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress,
                            area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz)
-                for i in range(1, NG + 1):
-                    vel_r1[k + step * i, j] = vel_r1[k, j]
-                    vel_z1[k + step * i, j] = vel_z1[k, j]

@@ -197,14 +197,14 @@ class MultiMaterialSimulation(Simulation):
                                nr, nz)
         if self.strength is not None:
             self.strength.forces(dt, s.density0, m, s.vel_r1, s.vel_z1)
-        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0)
-        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0)
         if free:  # receding boundary nodes of outflow sides: vacuum beyond (`free_surface`)
             with_stress = self.strength is not None
             free_surface_nodes(dt, self.free_nodes, s.density0, m.volume, s.pressure, s.visc_r,
                                s.visc_z, self.strength.cell if with_stress else self._no_stress,
                                with_stress, m.area_r, m.area_z, m.dr, m.dz, s.vel_r0, s.vel_z0,
                                s.vel_r1, s.vel_z1, nr, nz)
+        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
+        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
         pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0, ms.rho0, ms.ener0,
                   ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z, m.volume,
                   m.area_r, m.area_z, m.dr, self.ref_density, *work, ms.frac1, ms.rho1,
@@ -296,8 +296,8 @@ class MultiMaterialSimulation(Simulation):
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_mixed(s.ke_lost, s.density1, s.post_vol, ms.frac1, ms.ener1,
                                          n, s.ke_flux, s.energy1, nr, nz)
-        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0)
-        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0)
+        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
+        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
 
     def _alpha_after_sweep(self) -> None:
         """α of the porous materials from their α-mass and mass after a sweep."""
