@@ -50,8 +50,13 @@ def _interior_mass(density, volume, k, j, nr, nz):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _mark(free, k, j, inward, density, volume, nr, nz):
-    if inward and _interior_mass(density, volume, k, j, nr, nz) > 0.0:
+def _side_node(free, k, j, kind, u_normal, into, density, volume, nr, nz):
+    """Mark boundary node (k, j) of a side of kind `kind` if it is outflow, its normal velocity
+    `u_normal` points into the grid (`into` = +1 on the low sides, −1 on the high ones) and it
+    carries mass; clear it otherwise. Returns 1 if marked."""
+    free[k, j] = 0.0
+    if kind == OUTFLOW and into * u_normal > 0.0 \
+            and _interior_mass(density, volume, k, j, nr, nz) > 0.0:
         free[k, j] = 1.0
         return 1
     return 0
@@ -66,19 +71,11 @@ def receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz):
     count = 0
     j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
     for k in range(k0 + 1, k1):
-        free[k, j0] = 0.0
-        free[k, j1] = 0.0
-        if bc[R_MIN] == OUTFLOW:
-            count += _mark(free, k, j0, vel_r[k, j0] > 0.0, density, volume, nr, nz)
-        if bc[R_MAX] == OUTFLOW:
-            count += _mark(free, k, j1, vel_r[k, j1] < 0.0, density, volume, nr, nz)
+        count += _side_node(free, k, j0, bc[R_MIN], vel_r[k, j0], 1.0, density, volume, nr, nz)
+        count += _side_node(free, k, j1, bc[R_MAX], vel_r[k, j1], -1.0, density, volume, nr, nz)
     for j in range(j0 + 1, j1):
-        free[k0, j] = 0.0
-        free[k1, j] = 0.0
-        if bc[Z_MIN] == OUTFLOW:
-            count += _mark(free, k0, j, vel_z[k0, j] > 0.0, density, volume, nr, nz)
-        if bc[Z_MAX] == OUTFLOW:
-            count += _mark(free, k1, j, vel_z[k1, j] < 0.0, density, volume, nr, nz)
+        count += _side_node(free, k0, j, bc[Z_MIN], vel_z[k0, j], 1.0, density, volume, nr, nz)
+        count += _side_node(free, k1, j, bc[Z_MAX], vel_z[k1, j], -1.0, density, volume, nr, nz)
     return count
 
 
