@@ -124,6 +124,7 @@ def plot(rows: list[dict]) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullFormatter
 
     fig, ax = plt.subplots(figsize=(6, 4))
     for velocity, marker in (("high", "o"), ("low", "s")):
@@ -136,6 +137,7 @@ def plot(rows: list[dict]) -> None:
         for r in sel:
             ax.annotate(f"{r['nr']}×{r['nz']}", (r["wall"], r["l1"]), fontsize=7)
     ax.set_xlabel("wall time (s, one thread)")
+    ax.xaxis.set_minor_formatter(NullFormatter())  # decade labels only: minor ones overlap
     ax.set_ylabel("aluminium density error at 12 µs (g/cm³)")
     first = [r for r in rows if r["order"] == 1 and r["error"] is None]
     if first:
