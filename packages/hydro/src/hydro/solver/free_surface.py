@@ -31,8 +31,9 @@ Node layout as in `layout`: r-side nodes (k, NG) and (k, NG + nr), z-side nodes 
 
 from numba import njit
 
+from hydro.solver.lagrange_directional import node_forces
 from hydro.solver.layout import NG, OUTFLOW, R_MAX, R_MIN, Z_MAX, Z_MIN
-from hydro.solver.strength_kernels import _gradient
+from hydro.solver.strength_kernels import stress_node_forces
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -89,26 +90,15 @@ def _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stre
     w_ul = _inside(k, j - 1, nr, nz)
     w_ur = _inside(k, j, nr, nz)
     mass = _interior_mass(density0, volume, k, j, nr, nz)
-    force_r = (area_r[k, j] * (w_ur * pressure[k, j] - w_ul * pressure[k, j - 1])
-               + area_r[k - 1, j] * (w_lr * pressure[k - 1, j]
-                                     - w_ll * pressure[k - 1, j - 1])
-               + (w_ur * volume[k, j] * visc_r[k, j] - w_ul * volume[k, j - 1] * visc_r[k, j - 1]
-                  + w_lr * volume[k - 1, j] * visc_r[k - 1, j]
-                  - w_ll * volume[k - 1, j - 1] * visc_r[k - 1, j - 1]) / dr)
-    p_ll = w_ll * (pressure[k - 1, j - 1] + visc_z[k - 1, j - 1])
-    p_lr = w_lr * (pressure[k - 1, j] + visc_z[k - 1, j])
-    p_ul = w_ul * (pressure[k, j - 1] + visc_z[k, j - 1])
-    p_ur = w_ur * (pressure[k, j] + visc_z[k, j])
-    force_z = area_z[k, j] * (p_ur - p_lr) + area_z[k, j - 1] * (p_ul - p_ll)
+    force_r, force_z = node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, k, j,
+                                   w_ll, w_lr, w_ul, w_ur)
     u = vel_r0[k, j] - 0.5 * dt / mass * force_r
     w = vel_z0[k, j] - 0.5 * dt / mass * force_z
     if with_stress:
-        r1, z1 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j - 1, 1, 1)
-        r2, z2 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j, -1, 1)
-        r3, z3 = _gradient(cell_s, volume, area_r, dr, dz, k, j - 1, 1, -1)
-        r4, z4 = _gradient(cell_s, volume, area_r, dr, dz, k, j, -1, -1)
-        u -= dt / mass * (w_ll * r1 + w_lr * r2 + w_ul * r3 + w_ur * r4)
-        w -= dt / mass * (w_ll * z1 + w_lr * z2 + w_ul * z3 + w_ur * z4)
+        f_r, f_z = stress_node_forces(cell_s, volume, area_r, dr, dz, k, j, w_ll, w_lr, w_ul,
+                                      w_ur)
+        u -= dt / mass * f_r
+        w -= dt / mass * f_z
     vel_r1[k, j] = u
     vel_z1[k, j] = w
 

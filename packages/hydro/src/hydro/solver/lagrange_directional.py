@@ -55,6 +55,27 @@ def pdv_directional(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, density0, energ
                                              + visc_z[k, j] * strain_z) / mass
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, k, j, w_ll, w_lr, w_ul,
+                w_ur):
+    """(F_r, F_z) of the pressure and the uniaxial q_r, q_z on node (k, j), twice the force
+    (the callers take half the step): each of its four cells (k − 1, j − 1), (k − 1, j),
+    (k, j − 1), (k, j) weighted by w_ll, w_lr, w_ul, w_ur — 1, or 0 for a ghost cell that is
+    vacuum (`free_surface`)."""
+    force_r = (area_r[k, j] * (w_ur * pressure[k, j] - w_ul * pressure[k, j - 1])
+               + area_r[k - 1, j] * (w_lr * pressure[k - 1, j]
+                                     - w_ll * pressure[k - 1, j - 1])
+               + (w_ur * volume[k, j] * visc_r[k, j] - w_ul * volume[k, j - 1] * visc_r[k, j - 1]
+                  + w_lr * volume[k - 1, j] * visc_r[k - 1, j]
+                  - w_ll * volume[k - 1, j - 1] * visc_r[k - 1, j - 1]) / dr)
+    p_ll = w_ll * (pressure[k - 1, j - 1] + visc_z[k - 1, j - 1])
+    p_lr = w_lr * (pressure[k - 1, j] + visc_z[k - 1, j])
+    p_ul = w_ul * (pressure[k, j - 1] + visc_z[k, j - 1])
+    p_ur = w_ur * (pressure[k, j] + visc_z[k, j])
+    force_z = area_z[k, j] * (p_ur - p_lr) + area_z[k, j - 1] * (p_ul - p_ll)
+    return force_r, force_z
+
+
 @njit(cache=True, error_model="numpy")
 def accelerate_directional(dt, density0, volume, pressure, visc_r, visc_z, area_r, area_z, dr,
                            vel_r0, vel_z0, vel_r1, vel_z1, nr, nz):
@@ -68,15 +89,7 @@ def accelerate_directional(dt, density0, volume, pressure, visc_r, visc_z, area_
             j = NG + i_j
             mass = node_mass(density0, volume, k, j)
             step = 0.5 * dt / mass if mass > 0.0 else 0.0  # a node in void keeps its velocity
-            force_r = (area_r[k, j] * (pressure[k, j] - pressure[k, j - 1])
-                       + area_r[k - 1, j] * (pressure[k - 1, j] - pressure[k - 1, j - 1])
-                       + (volume[k, j] * visc_r[k, j] - volume[k, j - 1] * visc_r[k, j - 1]
-                          + volume[k - 1, j] * visc_r[k - 1, j]
-                          - volume[k - 1, j - 1] * visc_r[k - 1, j - 1]) / dr)
-            p_ll = pressure[k - 1, j - 1] + visc_z[k - 1, j - 1]
-            p_lr = pressure[k - 1, j] + visc_z[k - 1, j]
-            p_ul = pressure[k, j - 1] + visc_z[k, j - 1]
-            p_ur = pressure[k, j] + visc_z[k, j]
-            force_z = area_z[k, j] * (p_ur - p_lr) + area_z[k, j - 1] * (p_ul - p_ll)
+            force_r, force_z = node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr,
+                                           k, j, 1.0, 1.0, 1.0, 1.0)
             vel_r1[k, j] = vel_r0[k, j] - step * force_r
             vel_z1[k, j] = vel_z0[k, j] - step * force_z

@@ -212,6 +212,18 @@ def _gradient(s, volume, area_r, dr, dz, k, j, right, top):
     return g_r, g_z
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def stress_node_forces(s, volume, area_r, dr, dz, k, j, w_ll, w_lr, w_ul, w_ur):
+    """(Σ ∂(W/Δt)/∂u_r, Σ ∂(W/Δt)/∂u_z) (dyne) over the four cells around node (k, j), each
+    weighted as in `lagrange_directional.node_forces` (0: a vacuum ghost)."""
+    r1, z1 = _gradient(s, volume, area_r, dr, dz, k - 1, j - 1, 1, 1)
+    r2, z2 = _gradient(s, volume, area_r, dr, dz, k - 1, j, -1, 1)
+    r3, z3 = _gradient(s, volume, area_r, dr, dz, k, j - 1, 1, -1)
+    r4, z4 = _gradient(s, volume, area_r, dr, dz, k, j, -1, -1)
+    return (w_ll * r1 + w_lr * r2 + w_ul * r3 + w_ur * r4,
+            w_ll * z1 + w_lr * z2 + w_ul * z3 + w_ur * z4)
+
+
 @njit(cache=True, error_model="numpy")
 def stress_forces(dt, density0, volume, cell_s, area_r, dr, dz, vel_r1, vel_z1, nr, nz):
     """u¹ −= Δt/m_node Σ_cells ∂(W/Δt)/∂ū (cm/s): the deviatoric stress's node forces, added
@@ -223,12 +235,10 @@ def stress_forces(dt, density0, volume, cell_s, area_r, dr, dz, vel_r1, vel_z1, 
             j = NG + i_j
             mass = node_mass(density0, volume, k, j)
             step = dt / mass if mass > 0.0 else 0.0  # a node in void keeps its velocity
-            r1, z1 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j - 1, 1, 1)
-            r2, z2 = _gradient(cell_s, volume, area_r, dr, dz, k - 1, j, -1, 1)
-            r3, z3 = _gradient(cell_s, volume, area_r, dr, dz, k, j - 1, 1, -1)
-            r4, z4 = _gradient(cell_s, volume, area_r, dr, dz, k, j, -1, -1)
-            vel_r1[k, j] -= step * (r1 + r2 + r3 + r4)
-            vel_z1[k, j] -= step * (z1 + z2 + z3 + z4)
+            f_r, f_z = stress_node_forces(cell_s, volume, area_r, dr, dz, k, j, 1.0, 1.0, 1.0,
+                                          1.0)
+            vel_r1[k, j] -= step * f_r
+            vel_z1[k, j] -= step * f_z
 
 
 @njit(cache=True, error_model="numpy")
