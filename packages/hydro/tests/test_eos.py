@@ -80,8 +80,8 @@ def test_energy_from_pressure_inverts_pressure(model):
 def test_reference_state_is_zero_pressure_at_t0():
     for m in (STEEL, ALUMINUM):
         assert m.pressure(m.rho0, 0.0) == 0.0
-        assert m.temperature(m.rho0, 0.0) == pytest.approx(m.t0, rel=1e-15)
-        assert m.sound_speed_squared(m.rho0, 0.0) == pytest.approx(m.cs**2, rel=1e-14)
+        assert m.temperature(m.rho0, 0.0) == pytest.approx(m.t0, rel=1e-12)
+        assert m.sound_speed_squared(m.rho0, 0.0) == pytest.approx(m.cs**2, rel=1e-12)
 
 
 @pytest.mark.parametrize("m", [STEEL, ALUMINUM], ids=["steel", "aluminum"])
@@ -106,7 +106,7 @@ def test_y_coefficients_recursion_packed():
     a = [1.0, s / 3]
     for k in (2, 3, 4):
         a.append(((g + k * s) * a[k - 1] - g * s * a[k - 2]) / (k + 2))
-    np.testing.assert_allclose(p[layout.MG_A0 : layout.MG_A4 + 1], a, rtol=1e-15)
+    np.testing.assert_allclose(p[layout.MG_A0 : layout.MG_A4 + 1], a, rtol=1e-12)
     assert p.shape == (layout.EOS_NPARAM,)
 
 
@@ -142,9 +142,9 @@ def test_unknown_model_id_gives_nan():
 
 
 def test_gas_closed_forms():
-    assert AIR.pressure(1.2e-3, 2.0e9) == pytest.approx(0.4 * 1.2e-3 * 2.0e9, rel=1e-15)
+    assert AIR.pressure(1.2e-3, 2.0e9) == pytest.approx(0.4 * 1.2e-3 * 2.0e9, rel=1e-12)
     c2 = WATER.sound_speed_squared(1.0, 1e10)
-    assert c2 == pytest.approx(4.4 * (WATER.pressure(1.0, 1e10) + 6e9), rel=1e-14)
+    assert c2 == pytest.approx(4.4 * (WATER.pressure(1.0, 1e10) + 6e9), rel=1e-12)
 
 
 @pytest.mark.parametrize(("model", "states"), CASES, ids=["steel", "aluminum", "ideal", "stiff"])

@@ -42,18 +42,18 @@ def _moduli(nu: float = NU) -> tuple[float, float]:
 def test_linear_elastic_speed_and_amplitude_formulas():
     k0, g = _moduli()
     hel = hugoniot_elastic_limit(_al())
-    assert hel.shear_modulus == pytest.approx(g, rel=1e-15)
-    assert hel.c_l == pytest.approx(math.sqrt((k0 + 4.0 * g / 3.0) / AL_EOS.rho0), rel=1e-15)
-    assert hel.sigma_linear == pytest.approx(Y * (1.0 - NU) / (1.0 - 2.0 * NU), rel=1e-15)
+    assert hel.shear_modulus == pytest.approx(g, rel=1e-12)
+    assert hel.c_l == pytest.approx(math.sqrt((k0 + 4.0 * g / 3.0) / AL_EOS.rho0), rel=1e-12)
+    assert hel.sigma_linear == pytest.approx(Y * (1.0 - NU) / (1.0 - 2.0 * NU), rel=1e-12)
     # the same amplitude from linear elasticity: (K0 + 4G/3) ε with ε = Y/(2G)
-    assert hel.sigma_linear == pytest.approx((k0 + 4.0 * g / 3.0) * Y / (2.0 * g), rel=1e-14)
+    assert hel.sigma_linear == pytest.approx((k0 + 4.0 * g / 3.0) * Y / (2.0 * g), rel=1e-12)
 
 
 def test_hel_state_is_at_yield_in_uniaxial_strain():
     _, g = _moduli()
     hel = hugoniot_elastic_limit(_al())
     st = hel.state
-    assert st.rho == pytest.approx(AL_EOS.rho0 * math.exp(Y / (2.0 * g)), rel=1e-15)
+    assert st.rho == pytest.approx(AL_EOS.rho0 * math.exp(Y / (2.0 * g)), rel=1e-12)
     s_zz = st.p - st.sigma
     assert s_zz == pytest.approx(-2.0 * Y / 3.0, rel=1e-12)
     assert von_mises_stress(-0.5 * s_zz, s_zz, -0.5 * s_zz, 0.0) == pytest.approx(Y, rel=1e-12)

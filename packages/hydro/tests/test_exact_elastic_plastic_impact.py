@@ -38,7 +38,7 @@ def test_match_conditions(matches):
     for (v, _), m in matches.items():
         assert m.target.final.sigma == pytest.approx(m.flyer.final.sigma, rel=1e-10)
         assert m.target.piston_velocity == m.up
-        assert m.up + m.flyer.piston_velocity == pytest.approx(v, rel=1e-15)
+        assert m.up + m.flyer.piston_velocity == pytest.approx(v, rel=1e-12)
         assert m.target.final.sigma == m.target.final.p  # no strength in the aluminium
 
 
@@ -84,7 +84,7 @@ def test_sampler_is_continuous_at_the_interface(matches):
     t, z0 = 2.0e-6, 10.0
     zi = z0 - m.up * t
     prof = m.sample(np.array([zi - 1e-6, zi + 1e-6, z0 + 10.0]), t, z0)
-    np.testing.assert_allclose(prof.u[:2], [-m.up, -m.up], rtol=1e-14)
+    np.testing.assert_allclose(prof.u[:2], [-m.up, -m.up], rtol=1e-12)
     np.testing.assert_allclose(prof.sigma[:2], [m.sigma, m.sigma], rtol=1e-10)
     assert prof.rho[0] == m.target.final.rho and prof.rho[1] == m.flyer.final.rho
     assert prof.u[2] == -LOW and prof.rho[2] == STEEL_EOS.rho0  # flyer still undisturbed

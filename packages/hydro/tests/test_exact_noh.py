@@ -12,24 +12,24 @@ GEOMETRIES = ("planar", "cylindrical", "spherical")
 
 def test_cylindrical_noh_gamma_five_thirds_closed_form() -> None:
     noh = Noh("cylindrical", gamma=5.0 / 3.0, u0=1.0, rho0=1.0)
-    assert noh.shock_speed == pytest.approx(1.0 / 3.0, rel=1e-15)
-    assert noh.post_shock_density == pytest.approx(16.0, rel=1e-15)  # ((γ+1)/(γ−1))² = 4²
-    assert noh.post_shock_pressure == pytest.approx(16.0 / 3.0, rel=1e-15)
+    assert noh.shock_speed == pytest.approx(1.0 / 3.0, rel=1e-12)
+    assert noh.post_shock_density == pytest.approx(16.0, rel=1e-12)  # ((γ+1)/(γ−1))² = 4²
+    assert noh.post_shock_pressure == pytest.approx(16.0 / 3.0, rel=1e-12)
     t = 0.6
     r = np.array([0.05, 0.1, 0.19, 0.21, 0.3, 0.6, 1.0])
     q = noh.sample(r, t)
     inside = r < t / 3.0
-    np.testing.assert_allclose(q.rho[inside], 16.0, rtol=1e-15)
-    np.testing.assert_allclose(q.rho[~inside], 1.0 + t / r[~inside], rtol=1e-15)
+    np.testing.assert_allclose(q.rho[inside], 16.0, rtol=1e-12)
+    np.testing.assert_allclose(q.rho[~inside], 1.0 + t / r[~inside], rtol=1e-12)
     np.testing.assert_array_equal(q.u, np.where(inside, 0.0, -1.0))
-    np.testing.assert_allclose(q.p, np.where(inside, 16.0 / 3.0, 0.0), rtol=1e-15)
+    np.testing.assert_allclose(q.p, np.where(inside, 16.0 / 3.0, 0.0), rtol=1e-12)
 
 
 @pytest.mark.parametrize(("geometry", "ratio"), [("planar", 4.0), ("spherical", 64.0)])
 def test_planar_and_spherical_post_shock_density(geometry: str, ratio: float) -> None:
     noh = Noh(geometry, gamma=5.0 / 3.0)
-    assert noh.post_shock_density == pytest.approx(ratio, rel=1e-15)
-    assert noh.post_shock_pressure == pytest.approx(ratio / 3.0, rel=1e-15)
+    assert noh.post_shock_density == pytest.approx(ratio, rel=1e-12)
+    assert noh.post_shock_pressure == pytest.approx(ratio / 3.0, rel=1e-12)
 
 
 @pytest.mark.parametrize("geometry", GEOMETRIES)

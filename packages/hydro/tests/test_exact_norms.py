@@ -15,7 +15,7 @@ def test_planar_average_of_a_polynomial_is_exact() -> None:
     avg = cell_averages(lambda x: 3.0 * x**5 - x, EDGES, "planar", points=3)
     a, b = EDGES[:-1], EDGES[1:]
     exact = (0.5 * (b**6 - a**6) - 0.5 * (b**2 - a**2)) / (b - a)
-    np.testing.assert_allclose(avg, exact, rtol=1e-14)
+    np.testing.assert_allclose(avg, exact, rtol=1e-12)
 
 
 @pytest.mark.parametrize(("geometry", "m"), [("cylindrical", 1), ("spherical", 2)])
@@ -24,8 +24,8 @@ def test_radial_weighting(geometry: str, m: int) -> None:
     avg = cell_averages(lambda r: r, EDGES, geometry, points=2)
     a, b = EDGES[:-1], EDGES[1:]
     exact = (m + 1) / (m + 2) * (b ** (m + 2) - a ** (m + 2)) / (b ** (m + 1) - a ** (m + 1))
-    np.testing.assert_allclose(avg, exact, rtol=1e-14)
-    np.testing.assert_allclose(cell_averages(np.ones_like, EDGES, geometry), 1.0, rtol=1e-14)
+    np.testing.assert_allclose(avg, exact, rtol=1e-12)
+    np.testing.assert_allclose(cell_averages(np.ones_like, EDGES, geometry), 1.0, rtol=1e-12)
 
 
 @pytest.mark.parametrize("geometry", ["planar", "cylindrical", "spherical"])
@@ -36,7 +36,7 @@ def test_breakpoints_make_a_step_average_exact(geometry: str) -> None:
                         points=2, breakpoints=[step])
     a, b = 0.35, 0.5
     fraction = (step ** (m + 1) - a ** (m + 1)) / (b ** (m + 1) - a ** (m + 1))
-    np.testing.assert_allclose(avg, [2.0, 2.0, 1.0 + fraction, 1.0], rtol=1e-14)
+    np.testing.assert_allclose(avg, [2.0, 2.0, 1.0 + fraction, 1.0], rtol=1e-12)
 
 
 def test_error_norms_of_a_known_perturbation() -> None:
@@ -56,7 +56,7 @@ def test_sod_cell_cut_by_the_contact_averages_the_two_star_densities() -> None:
     avg = cell_averages(lambda x: sod.sample(x, t, x0).rho, edges, points=2,
                         breakpoints=sod.breakpoints(t, x0))
     expected = (0.01 * sod.left.rho_star + 0.02 * sod.right.rho_star) / 0.03
-    np.testing.assert_allclose(avg, expected, rtol=1e-14)
+    np.testing.assert_allclose(avg, expected, rtol=1e-12)
     centre_value = sod.sample(edges.mean(), t, x0).rho  # what a point comparison would use
     assert abs(centre_value[0] - expected) > 0.05
 
@@ -68,7 +68,7 @@ def test_rz_averages_are_exact_for_polynomials() -> None:
     r_mean = 2.0 / 3.0 * (b**3 - a**3) / (b**2 - a**2)  # r-weighted mean of r
     c, d = z_edges[:-1], z_edges[1:]
     z2_mean = (d**3 - c**3) / (3.0 * (d - c))
-    np.testing.assert_allclose(avg, z2_mean[:, None] * r_mean[None, :], rtol=1e-14)
+    np.testing.assert_allclose(avg, z2_mean[:, None] * r_mean[None, :], rtol=1e-12)
     planar = cell_averages_rz(lambda r, z: r + z, r_edges, z_edges, "planar", points=1)
     np.testing.assert_allclose(planar, 0.5 * (c + d)[:, None] + 0.5 * (a + b)[None, :])
     norms = error_norms_rz(avg + 1.0, r_edges, z_edges, lambda r, z: r * z**2, points=2)

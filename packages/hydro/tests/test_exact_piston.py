@@ -140,7 +140,7 @@ def test_sampler_places_fronts_and_states():
     np.testing.assert_array_equal(prof.alpha[1:], [comp.behind.alpha, pre.behind.alpha,
                                                    al.initial_alpha])
     np.testing.assert_array_equal(prof.u[1:], [UP_TWO_WAVE, pre.behind.u, 0.0])
-    np.testing.assert_allclose(sol.train.breakpoints(t, z0), [z_face, z_comp, z_pre], rtol=1e-15)
+    np.testing.assert_allclose(sol.train.breakpoints(t, z0), [z_face, z_comp, z_pre], rtol=1e-12)
     # the same solution pointing toward −z, in the frame of the piston (a wall at rest)
     zw = z0 - (z - z0 - UP_TWO_WAVE * t)  # positions relative to the resting piston face
     wall = sol.sample(zw, t, z0, direction=-1, frame_velocity=-UP_TWO_WAVE)

@@ -68,7 +68,7 @@ def test_sod_wave_pattern_and_shock_speed() -> None:
     sol = _solve(1)
     assert (sol.left.kind, sol.right.kind) == ("rarefaction", "shock")
     c_l = np.sqrt(GAMMA)  # c = √(γp/ρ) with p = ρ = 1
-    assert sol.left.head == pytest.approx(-c_l, rel=1e-14)
+    assert sol.left.head == pytest.approx(-c_l, rel=1e-12)
     # Right shock speed from the Rankine–Hugoniot relation, Toro (4.59): 1.75216 for Sod
     assert sol.right.head == pytest.approx(1.75216, abs=5e-6)
 

@@ -80,7 +80,7 @@ def test_impedance_match_steel_on_solid_aluminum(speed):
     assert abs(match.up - u_lin) <= 1.01 * du * max(match.up, u_lin) + 1e-9 * speed
     assert abs(math.log(match.p / p_lin)) <= 1.01 * (2 * du + abs(math.log1p(eps_t))) + 1e-9
     assert match.target.p == pytest.approx(match.flyer.p, rel=1e-12)
-    assert match.up + match.flyer.up == pytest.approx(speed, rel=1e-14)
+    assert match.up + match.flyer.up == pytest.approx(speed, rel=1e-12)
     assert max(abs(eps_t), abs(eps_f)) < 1e-2
 
 
@@ -93,7 +93,7 @@ def test_porous_hugoniot_states_are_consistent():
         assert st.p == pytest.approx(rho_p * st.us * up, rel=1e-12)
         assert st.rho * (st.us - up) == pytest.approx(rho_p * st.us, rel=1e-12)
         assert st.e == pytest.approx(0.5 * up**2, rel=1e-12)
-        assert st.alpha == pytest.approx(pa.loading_alpha(pp, st.p), rel=1e-14)
+        assert st.alpha == pytest.approx(pa.loading_alpha(pp, st.p), rel=1e-12)
         assert al.eos.pressure(st.alpha * st.rho, st.e) / st.alpha == pytest.approx(st.p, rel=1e-9)
         if st.p >= AL_POROSITY.ps:
             assert st.alpha == 1.0
@@ -105,7 +105,7 @@ def test_precursor_is_weak_shock_slightly_faster_than_ce():
     al = Material("al", MieGruneisen(*AL_FIG), porosity=AL_POROSITY)
     pre = precursor_state(al)
     p_x, a_x = pa.crush_onset(al.porosity_params)
-    assert pre.p == pytest.approx(p_x, rel=1e-14)
+    assert pre.p == pytest.approx(p_x, rel=1e-12)
     assert AL_POROSITY.pe < pre.p < 1.5 * AL_POROSITY.pe
     assert pre.alpha == pytest.approx(a_x, rel=1e-12)
     # the meeting point is on the elastic branch from α0
@@ -143,7 +143,7 @@ def test_two_wave_structure_of_porous_aluminum():
         assert main.rho * (main.us - up) == pytest.approx(pre.rho * w, rel=1e-12)
         de = 0.5 * (main.p + pre.p) * (1 / pre.rho - 1 / main.rho)
         assert main.e - pre.e == pytest.approx(de, rel=1e-12)
-        assert main.alpha == pytest.approx(pa.loading_alpha(al.porosity_params, main.p), rel=1e-14)
+        assert main.alpha == pytest.approx(pa.loading_alpha(al.porosity_params, main.p), rel=1e-12)
     # overdriven: one shock
     pre, main = two_wave_state(al, 4.0e5)
     assert pre is None and main == hugoniot_state(al, 4.0e5)

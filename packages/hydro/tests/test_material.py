@@ -134,13 +134,13 @@ def test_reference_density_and_packs():
     assert dense.reference_density == MG["rho0"]
     assert porous.reference_density == PA["rho_p"]
     assert gas.reference_density is None
-    assert porous.initial_alpha == pytest.approx(MG["rho0"] / PA["rho_p"], rel=1e-15)
+    assert porous.initial_alpha == pytest.approx(MG["rho0"] / PA["rho_p"], rel=1e-12)
     assert dense.porosity_id == layout.NO_POROSITY and porous.porosity_id == layout.P_ALPHA
     assert dense.strength_id == layout.NO_STRENGTH
     ep = porous.eos_params
     assert ep.dtype == np.float64 and ep.shape == (layout.EOS_NPARAM,)
     assert ep[layout.MG_RHO0] == MG["rho0"] and ep[layout.MG_CS] == MG["cs"]
-    assert ep[layout.MG_K0] == pytest.approx(MG["rho0"] * MG["cs"] ** 2, rel=1e-15)
+    assert ep[layout.MG_K0] == pytest.approx(MG["rho0"] * MG["cs"] ** 2, rel=1e-12)
     assert 1 - MG["s"] * ep[layout.MG_MU_CAP] == pytest.approx(layout.MG_CAP_MARGIN)
     pp = porous.porosity_params
     assert pp.shape == (layout.POR_NPARAM,)

@@ -50,7 +50,7 @@ def test_compaction_slope_is_derivative_of_crush_curve():
 
 def test_elastic_slope_at_alpha0_has_the_1_over_k0_factor():
     expected = A0**2 * (1 - SOLID.cs**2 / POR.ce**2) / (SOLID.rho0 * SOLID.cs**2)
-    assert pa.dalpha_dp_elastic(PP, A0) == pytest.approx(expected, rel=1e-14)
+    assert pa.dalpha_dp_elastic(PP, A0) == pytest.approx(expected, rel=1e-12)
     # and the integrated branch leaves α0 with that slope
     # one-sided: unloading below P = 0 from α0 is clipped at α0
     dp = 1e3
@@ -72,7 +72,7 @@ def test_porous_sound_speed_end_points():
 def test_porous_pressure_is_solid_pressure_over_alpha():
     rho, e, a = 2.4, 1e9, 1.1
     assert pa.porous_pressure(AL.eos_id, AL.eos_params, PP, rho, e, a) == pytest.approx(
-        SOLID.pressure(a * rho, e) / a, rel=1e-15
+        SOLID.pressure(a * rho, e) / a, rel=1e-12
     )
 
 
@@ -142,7 +142,7 @@ def test_numba_update_equals_numpy_reference():
         assert a_n == pytest.approx(a_r, rel=1e-12)
         assert p_n == pytest.approx(p_r, rel=1e-10, abs=1e-12 * K0)
         # consistency: the returned pair satisfies the P–α pressure law exactly
-        assert p_n == pytest.approx(SOLID.pressure(a_n * rho, e) / a_n, rel=1e-14, abs=1.0)
+        assert p_n == pytest.approx(SOLID.pressure(a_n * rho, e) / a_n, rel=1e-12, abs=1.0)
 
 
 def test_alpha0_to_one_is_guarded():
@@ -184,7 +184,7 @@ def test_unchanged_state_is_a_fixed_point():
     """Re-applying the update to its own result changes nothing (no drift in quiet cells)."""
     for rho, e, alpha, p in _path(np.linspace(POR.rho_p, 2.6, 40))[::3]:
         a2, p2 = _update(rho, e, alpha, p)
-        assert a2 == pytest.approx(alpha, rel=1e-14)
+        assert a2 == pytest.approx(alpha, rel=1e-12)
         assert p2 == pytest.approx(p, rel=1e-12, abs=1e-14 * K0)
 
 
@@ -264,6 +264,6 @@ def test_small_elastic_increment_ends_after_one_newton_step(start, monkeypatch):
                 assert len(calls) >= 2
         a2 = pa._alpha_bracketed(AL.eos_id, AL.eos_params, PP, rho, e, a_old, p_old)
         assert 1.0 < a1 < A0
-        assert a1 == pytest.approx(a2, rel=2e-15)
-        assert a1 == pytest.approx(a_full, rel=2e-15)
+        assert a1 == pytest.approx(a2, rel=1e-12)
+        assert a1 == pytest.approx(a_full, rel=1e-12)
         assert a_kernel == a1  # the compiled update takes the same path

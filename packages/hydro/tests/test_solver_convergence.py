@@ -87,9 +87,9 @@ def sod_pair():
     return run(load_scene("sod_z")), run(load_scene("sod_r"))
 
 
-def test_builtin_acoustic_pulse_is_the_generated_document():
-    """The stored TOML is `document(DEFAULT_NZ)` (regenerate with the module if this fails)."""
+def test_builtin_acoustic_pulse_is_the_generated_document(assert_close_tree):
+    """The stored TOML is `document(DEFAULT_NZ)` to round-off (it was written on another CPU;
+    regenerate with the module if this fails)."""
     stored = load_scene("acoustic_pulse")
     generated = scene_from_document(acoustic_pulse.document(acoustic_pulse.DEFAULT_NZ))
-    assert stored.regions == generated.regions
-    assert stored.grid == generated.grid and stored.time == generated.time
+    assert_close_tree(stored, generated)

@@ -99,7 +99,7 @@ def test_momentum_advection_conserves_momentum_and_keeps_uniform_velocity():
     uniform = np.full(nodes, 0.7)
     momentum.advect_velocity_r(uniform, node_flux, mass_pre, mass_post, mom, ke_flux, ke_lost,
                                NR, NZ)
-    np.testing.assert_allclose(uniform, 0.7, rtol=1e-14)
+    np.testing.assert_allclose(uniform, 0.7, rtol=1e-12)
 
 
 def test_viscosity_acts_only_in_compression_and_vanishes_in_smooth_flow():

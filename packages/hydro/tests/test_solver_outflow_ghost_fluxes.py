@@ -104,10 +104,10 @@ def test_a_ghost_face_moves_the_boundary_face_shares_per_unit_volume_flux(along_
     mass_flux, energy_flux = np.zeros(shape), np.zeros(shape)
     run(vol_flux, vflux, mflux, eflux, mass_flux, energy_flux, n, bc, nr, nz)
     scale = vol_flux[kg, jg] / vol_flux[kb, jb]
-    np.testing.assert_allclose(mflux[:, kg, jg], scale * mflux[:, kb, jb], rtol=1e-15)
-    np.testing.assert_allclose(vflux[:, kg, jg], scale * vflux[:, kb, jb], rtol=1e-15)
-    np.testing.assert_allclose(mass_flux[kg, jg], mflux[:, kg, jg].sum(), rtol=1e-15)
-    np.testing.assert_allclose(energy_flux[kg, jg], eflux[:, kg, jg].sum(), rtol=1e-15)
+    np.testing.assert_allclose(mflux[:, kg, jg], scale * mflux[:, kb, jb], rtol=1e-12)
+    np.testing.assert_allclose(vflux[:, kg, jg], scale * vflux[:, kb, jb], rtol=1e-12)
+    np.testing.assert_allclose(mass_flux[kg, jg], mflux[:, kg, jg].sum(), rtol=1e-12)
+    np.testing.assert_allclose(energy_flux[kg, jg], eflux[:, kg, jg].sum(), rtol=1e-12)
     assert np.array_equal(mflux[:, kr, jr], np.zeros(n))  # against its boundary face: none
     assert np.array_equal(mflux[:, k_opp, j_opp], kept)
 

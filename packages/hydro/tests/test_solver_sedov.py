@@ -114,9 +114,6 @@ def test_cylindrical_shock_within_one_and_a_half_cells_at_every_resolution():
 
 @pytest.mark.parametrize("module, name", [(sedov_spherical, "sedov_spherical"),
                                           (sedov_cylindrical, "sedov_cylindrical")])
-def test_builtin_sedov_scenes_are_the_generated_documents(module, name):
-    stored = load_scene(name)
-    generated = scene_from_document(module.document())
-    assert stored.regions == generated.regions
-    assert stored.grid == generated.grid and stored.time == generated.time
-    assert stored.boundaries == generated.boundaries
+def test_builtin_sedov_scenes_are_the_generated_documents(module, name, assert_close_tree):
+    """The stored TOML is the module's document to round-off (written on another CPU)."""
+    assert_close_tree(load_scene(name), scene_from_document(module.document()))

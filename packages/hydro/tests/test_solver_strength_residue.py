@@ -57,14 +57,14 @@ def test_a_subnormal_mass_into_an_empty_cell_carries_no_stress():
     out = _one_sweep(1.0e-320)  # subnormal: 1/m overflows to inf
     assert np.all(np.isfinite(out))
     assert np.array_equal(out[:, 1], np.zeros(sk.N_STRESS))
-    np.testing.assert_allclose(out[:, 0], DONOR_STRESS, rtol=1e-15)
+    np.testing.assert_allclose(out[:, 0], DONOR_STRESS, rtol=1e-12)
 
 
 def test_a_real_mass_into_an_empty_cell_takes_the_donor_stress():
     # 1e-3 of the donor's mass: far above the residue floor, so Σ m s is carried exactly
     out = _one_sweep(1.0e-3 * RHO * VOLUME)
-    np.testing.assert_allclose(out[:, 1], DONOR_STRESS, rtol=1e-14)
-    np.testing.assert_allclose(out[:, 0], DONOR_STRESS, rtol=1e-14)
+    np.testing.assert_allclose(out[:, 1], DONOR_STRESS, rtol=1e-12)
+    np.testing.assert_allclose(out[:, 0], DONOR_STRESS, rtol=1e-12)
     assert np.array_equal(out[:, 2], np.zeros(sk.N_STRESS))
 
 

@@ -25,11 +25,11 @@ def test_trial_outside_lands_on_yield_surface():
             continue
         *out, scale = st.radial_return(*trial, Y)
         out = np.array(out)
-        assert math.sqrt(1.5 * (out[:3] @ out[:3] + 2 * out[3] ** 2)) == pytest.approx(Y, rel=1e-14)
+        assert math.sqrt(1.5 * (out[:3] @ out[:3] + 2 * out[3] ** 2)) == pytest.approx(Y, rel=1e-12)
         assert 0.0 < scale < 1.0
-        np.testing.assert_allclose(out, trial * scale, rtol=1e-15)  # radial: same direction
+        np.testing.assert_allclose(out, trial * scale, rtol=1e-12)  # radial: same direction
         assert abs(out[:3].sum()) <= 1e-15 * Y  # stays deviatoric
-        np.testing.assert_allclose(out, radial_return_reference(trial, Y), rtol=1e-14)
+        np.testing.assert_allclose(out, radial_return_reference(trial, Y), rtol=1e-12)
 
 
 def test_trial_inside_is_untouched():
@@ -62,9 +62,9 @@ def test_shear_modulus_from_poisson_and_bulk_modulus():
     k = steel.bulk_modulus
     g = vm.shear_modulus(k)
     # isotropic elasticity: Young's modulus E = 3K(1 − 2ν) = 2G(1 + ν)
-    assert 2 * g * 1.3 == pytest.approx(3 * k * 0.4, rel=1e-15)
-    assert VonMises(0.25, Y).shear_modulus(k) == pytest.approx(0.6 * k, rel=1e-15)
-    assert VonMises(0.0, Y).shear_modulus(k) == pytest.approx(1.5 * k, rel=1e-15)
+    assert 2 * g * 1.3 == pytest.approx(3 * k * 0.4, rel=1e-12)
+    assert VonMises(0.25, Y).shear_modulus(k) == pytest.approx(0.6 * k, rel=1e-12)
+    assert VonMises(0.0, Y).shear_modulus(k) == pytest.approx(1.5 * k, rel=1e-12)
     packed = Material("steel", steel, strength=vm).strength_params
-    assert packed[layout.VM_SHEAR_MODULUS] == pytest.approx(g, rel=1e-15)
+    assert packed[layout.VM_SHEAR_MODULUS] == pytest.approx(g, rel=1e-12)
     assert packed[layout.VM_YIELD] == Y

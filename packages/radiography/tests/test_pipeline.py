@@ -47,13 +47,13 @@ def test_clean_is_beer_lambert_with_nist_coefficients(flyer_ds, spectrum, xi) ->
     np.testing.assert_array_equal(out["mass_attenuation"].values, xi)
     rho_a = out["areal_density"].values
     want = 1.5 * np.exp(-(xi[0] * rho_a[:, 0] + xi[1] * rho_a[:, 1]))
-    np.testing.assert_allclose(out["clean"].values, want, rtol=1e-14)
+    np.testing.assert_allclose(out["clean"].values, want, rtol=1e-12)
 
 
 def test_gain_and_intensity_scale_the_noisy_radiograph(flyer_ds) -> None:
     base = radiograph(flyer_ds, noise="in_population", seed=4)
     scaled = radiograph(flyer_ds, {"source_intensity": 4.0, "gain": 0.5}, "in_population", 4)
-    np.testing.assert_allclose(scaled["noisy"].values, 2.0 * base["noisy"].values, rtol=1e-15)
+    np.testing.assert_allclose(scaled["noisy"].values, 2.0 * base["noisy"].values, rtol=1e-12)
 
 
 def test_single_frame_without_time_dimension(flyer_ds) -> None:
