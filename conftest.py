@@ -4,9 +4,10 @@
   Numba's cache). Doing it once at the start of the session, with its time printed, keeps
   that cost out of whichever test happens to run first, so per-test durations mean something.
 * `--shift-expected-ulps N` moves the expected value of every `pytest.approx` and
-  `numpy.testing.assert_allclose` by N units in the last place. A suite that passes with
-  N = ±1 (and ±8) depends on no last bit of a computed float: another CPU's libm may round a
-  result differently, and no test may notice (`python -m pytest --shift-expected-ulps 1 ...`).
+  `numpy.testing.assert_allclose` by N units in the last place (exact zeros stay zero). A
+  suite that passes with N = ±1 depends on no last bit of a computed float: another CPU's
+  libm may round a result differently, and no test may notice
+  (`python -m pytest --shift-expected-ulps 1 ...`).
 """
 
 from __future__ import annotations
@@ -40,7 +41,9 @@ def _shift(value: Any, ulps: int) -> Any:
         moved = np.asarray(value, dtype=np.float64)
         towards = np.inf if ulps > 0 else -np.inf
         for _ in range(abs(ulps)):
-            moved = np.where(np.isfinite(moved), np.nextafter(moved, towards), moved)
+            # an exact zero (void, a wall's velocity) is no rounded value: it stays zero
+            moved = np.where(np.isfinite(moved) & (moved != 0), np.nextafter(moved, towards),
+                             moved)
         return moved if is_array else float(moved)
     return value
 
