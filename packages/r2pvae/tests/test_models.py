@@ -68,3 +68,32 @@ def test_small_r2d_net_pads_and_crops_any_height():
         assert y.shape == (1, 2, height, 8)
     y.sum().backward()
     assert net.inp.conv1.weight.grad is not None
+
+
+@pytest.mark.parametrize(("shape", "depth"), [((1, 488, 64), 5), ((2, 488, 128), 5),
+                                              ((2, 122, 16), 3), ((2, 122, 32), 4),
+                                              ((2, 61, 8), 2), ((7, 61, 16), 3)])
+def test_auto_depth_follows_the_input(shape, depth):
+    """As many 2×2 poolings as leave both sides ≥ 2, at most the paper's five."""
+    net = ConditionalVAE(shape, n_blocks="auto")
+    assert net.n_blocks == depth and len(net.conv) == depth
+    assert net.conv(torch.zeros(1, *shape)).shape[-1] >= 2
+
+
+def test_auto_depth_at_the_papers_grid_is_the_papers_network():
+    auto, paper = ConditionalVAE((1, 488, 64), n_blocks="auto"), ConditionalVAE((1, 488, 64))
+    assert [p.shape for p in auto.parameters()] == [p.shape for p in paper.parameters()]
+    assert auto.flat_size == 40 * 15 * 2
+
+
+@pytest.mark.parametrize("shape", [(1, 61, 3), (2, 3, 40)])
+def test_input_too_small_for_any_model_names_its_shape(shape):
+    with pytest.raises(ValueError, match=rf"input_shape: {shape[1]} × {shape[2]} is too small"):
+        ConditionalVAE(shape, n_blocks="auto")
+
+
+def test_module_checkpoint_states_the_resolved_depth():
+    from r2pvae.modules import R2DModule, VAEModule
+
+    assert VAEModule((2, 61, 8), n_blocks="auto").hparams.n_blocks == 2
+    assert R2DModule((2, 61, 16), levels="auto").hparams.levels == 3

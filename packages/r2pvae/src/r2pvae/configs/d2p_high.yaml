@@ -31,7 +31,7 @@ model:
     latent_dim: 64
     lr: 1.0e-4
     weight_decay: 1.0e-2
-    n_blocks: 5
+    n_blocks: auto             # depth rule: r2pvae.models.blocks.auto_depth (5 at 64 x 488)
     base_channels: 8
     channel_step: 8
     hidden: 256

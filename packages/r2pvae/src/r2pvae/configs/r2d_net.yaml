@@ -28,7 +28,7 @@ trainer:
 model:
   class_path: r2pvae.modules.R2DModule
   init_args:
-    levels: 5
+    levels: auto               # depth rule: r2pvae.models.blocks.auto_depth (5 at 64 x 488)
     base_channels: 64
     channel_step: 64
     lr: 1.0e-4

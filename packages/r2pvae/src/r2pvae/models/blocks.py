@@ -52,6 +52,41 @@ class ResBlock(nn.Module):
         return self._down(h + self.skip(self._up(x)))
 
 
+#: the paper's encoder and U-Net depth (64 × 488 density, 488 × 128 radiographs)
+PAPER_DEPTH = 5
+#: the smallest side a feature map may keep after the last 2×2 pooling
+MIN_POOLED_SIDE = 2
+
+
+def auto_depth(height: int, width: int, max_depth: int = PAPER_DEPTH) -> int:
+    """Depth rule: as many 2×2 poolings as leave both sides ≥ MIN_POOLED_SIDE, at most
+    `max_depth`. 64 × 488 (the paper's grid): 5, its paper network; 16 × 122: 3; 8 × 61: 2.
+
+    Raises ValueError naming the shape when not even one pooling fits (a side below 4).
+    """
+    depth = 0
+    while depth < max_depth and min(pooled_size(height, depth + 1),
+                                    pooled_size(width, depth + 1)) >= MIN_POOLED_SIDE:
+        depth += 1
+    if depth == 0:
+        raise ValueError(f"input_shape: {height} × {width} is too small for any model: one 2×2 "
+                         f"pooling needs both sides ≥ {2 * MIN_POOLED_SIDE}")
+    return depth
+
+
+def resolve_depth(depth: int | str, height: int, width: int) -> int:
+    """`depth` as given, or `auto_depth(height, width)` for "auto"; an explicit depth too deep
+    for the input raises ValueError naming the shape."""
+    if depth == "auto":
+        return auto_depth(height, width)
+    if isinstance(depth, str) or int(depth) < 1:
+        raise ValueError(f"n_blocks: expected a positive integer or 'auto', got {depth!r}")
+    if min(pooled_size(height, int(depth)), pooled_size(width, int(depth))) < 1:
+        raise ValueError(f"input_shape: {height} × {width} is too small for {depth} 2×2 "
+                         f"poolings (use 'auto': {auto_depth(height, width)} fit)")
+    return int(depth)
+
+
 def pooled_size(size: int, n_pool: int) -> int:
     """Spatial size after ``n_pool`` floor-halving 2×2 average pools."""
     for _ in range(n_pool):

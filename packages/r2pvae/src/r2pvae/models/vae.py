@@ -1,7 +1,9 @@
 """Conditional σ-VAE network of the paper's appendix B (D2P-VAE / R2P-VAE).
 
 image (C, H, W) → five ResBlock("down") (8, 16, 24, 32, 40 channels) → flatten
-(40 · ⌊H/32⌋ · ⌊W/32⌋, derived from the input shape) → MLP (256, 256) = image features h.
+(40 · ⌊H/32⌋ · ⌊W/32⌋, derived from the input shape); with ``n_blocks="auto"`` the number of
+blocks follows the input (`blocks.auto_depth`: five at the paper's 64 × 488, fewer on coarser
+grids) → MLP (256, 256) = image features h.
 Parameter encoder (training only): [h, θ] (256 + 9 = 265) → 256 → 128 = [μ, log σ] of a 64-d
 latent, log σ ← softclip(log σ, -4). Decoder: [h, z] (256 + 64 = 320) → 256 → 9 (θ̂,
 z-scored). Posterior samples: z ~ N(0, I) through the decoder.
@@ -15,19 +17,19 @@ import torch
 from torch import nn
 
 from r2pvae.losses import LOG_SIGMA_MIN, softclip
-from r2pvae.models.blocks import ResBlock, mlp, pooled_size
+from r2pvae.models.blocks import ResBlock, mlp, pooled_size, resolve_depth
 
 
 class ConditionalVAE(nn.Module):
     """Images → posterior over ``n_params`` z-scored parameters (see module docstring)."""
 
     def __init__(self, input_shape: tuple[int, int, int], n_params: int = 9, latent_dim: int = 64,
-                 n_blocks: int = 5, base_channels: int = 8, channel_step: int = 8,
+                 n_blocks: int | str = 5, base_channels: int = 8, channel_step: int = 8,
                  hidden: int = 256, encoder_hidden: int = 256, norm: str = "instance"):
         super().__init__()
         c, h, w = input_shape
-        if min(pooled_size(h, n_blocks), pooled_size(w, n_blocks)) < 1:
-            raise ValueError(f"input_shape: {input_shape} too small for {n_blocks} 2x2 poolings")
+        n_blocks = resolve_depth(n_blocks, h, w)
+        self.n_blocks = n_blocks
         chans = [c] + [base_channels + channel_step * i for i in range(n_blocks)]
         self.conv = nn.Sequential(*[ResBlock(a, b, "down", norm)
                                     for a, b in itertools.pairwise(chans)])

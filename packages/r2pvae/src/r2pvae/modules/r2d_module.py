@@ -6,6 +6,7 @@ import pytorch_lightning as pl
 import torch
 
 from r2pvae.data.normalization import denormalize_density
+from r2pvae.models.blocks import resolve_depth
 from r2pvae.models.unet import R2DNet
 
 
@@ -15,15 +16,18 @@ class R2DModule(pl.LightningModule):
     Args:
         input_shape: (channels, height, width) of the input (linked from the data by the CLI);
             the output has the same channels (one density per radiograph).
-        levels, base_channels, channel_step: U-Net sizes (paper: 5, 64, 64).
+        levels, base_channels, channel_step: U-Net sizes (paper: 5, 64, 64); ``levels="auto"``
+            follows the input (`r2pvae.models.blocks.auto_depth`), stored resolved.
         lr, weight_decay: AdamW settings (paper: lr 1e-4, batch 32).
     """
 
-    def __init__(self, input_shape: tuple[int, int, int], levels: int = 5,
+    def __init__(self, input_shape: tuple[int, int, int], levels: int | str = 5,
                  base_channels: int = 64, channel_step: int = 64, lr: float = 1.0e-4,
                  weight_decay: float = 1.0e-2):
         super().__init__()
         self.save_hyperparameters()
+        levels = resolve_depth(levels, int(input_shape[1]), int(input_shape[2]))
+        self.hparams.levels = levels
         c = int(input_shape[0])
         self.net = R2DNet(c, c, levels, base_channels, channel_step, fold=True)
 

@@ -7,6 +7,7 @@ import torch
 import torch.distributed as dist
 
 from r2pvae.losses import LOG_SIGMA_MIN, sigma_vae_loss
+from r2pvae.models.blocks import resolve_depth
 from r2pvae.models.vae import ConditionalVAE
 from r2pvae.parameters import PARAMETER_NAMES
 from r2pvae.welford import RunningStats
@@ -24,7 +25,9 @@ class VAEModule(pl.LightningModule):
         parameter_names: names of the inferred parameters, in the dataset's order.
         latent_dim: latent size (64). lr, weight_decay: AdamW settings (paper: lr 1e-4).
         n_blocks, base_channels, channel_step, hidden, encoder_hidden: network sizes (paper:
-            5, 8, 8, 256, 256).
+            5, 8, 8, 256, 256). ``n_blocks="auto"`` (the shipped configs) follows the input
+            (`r2pvae.models.blocks.auto_depth`: 5 at 64 × 488); the checkpoint's hyperparameters
+            hold the depth it resolved to.
         log_sigma_min: softclip minimum of log σ and log σ* (-4).
         norm: normalisation in the conv blocks, ``instance`` (the paper) or ``none``.
         sigma_momentum: weight of each training batch in the moving average of σ*² that
@@ -35,7 +38,7 @@ class VAEModule(pl.LightningModule):
 
     def __init__(self, input_shape: tuple[int, int, int],
                  parameter_names: tuple[str, ...] = PARAMETER_NAMES, latent_dim: int = 64,
-                 lr: float = 1.0e-4, weight_decay: float = 1.0e-2, n_blocks: int = 5,
+                 lr: float = 1.0e-4, weight_decay: float = 1.0e-2, n_blocks: int | str = 5,
                  base_channels: int = 8, channel_step: int = 8, hidden: int = 256,
                  encoder_hidden: int = 256, log_sigma_min: float = LOG_SIGMA_MIN,
                  norm: str = "instance", sigma_momentum: float = 0.01,
@@ -44,6 +47,8 @@ class VAEModule(pl.LightningModule):
         if lr_schedule not in ("constant", "cosine"):
             raise ValueError(f"lr_schedule: unknown {lr_schedule!r}, expected constant | cosine")
         self.save_hyperparameters()
+        n_blocks = resolve_depth(n_blocks, int(input_shape[1]), int(input_shape[2]))
+        self.hparams.n_blocks = n_blocks  # the checkpoint states the depth that was built
         self.parameter_names = tuple(parameter_names)
         self.net = ConditionalVAE(tuple(input_shape), len(self.parameter_names), latent_dim,
                                   n_blocks, base_channels, channel_step, hidden, encoder_hidden,
