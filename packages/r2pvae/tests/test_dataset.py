@@ -74,3 +74,29 @@ def test_datamodule_shapes(shard_dir):
     batch = next(iter(dm.train_dataloader()))
     assert batch["x"].shape == (5, 4, 64, 64) and batch["theta"].dtype == torch.float64
     assert len(dm.val_dataloader().dataset) == 4
+
+
+@pytest.mark.parametrize("observable, target, times", [("density", "parameters", None),
+                                                       ("noisy", "density", "all")])
+def test_in_memory_split_serves_what_lazy_reading_serves(shard_dir, observable, target, times):
+    lazy = ShardDataset(shard_dir, observable, ("high", "low"), times, "train", target,
+                        in_memory=False)
+    held = ShardDataset(shard_dir, observable, ("high", "low"), times, "train", target,
+                        in_memory=True)
+    assert not lazy.in_memory and held.in_memory and len(held) == len(lazy)
+    for i in range(len(lazy)):
+        a, b = lazy[i], held[i]
+        assert set(a) == set(b) and a["sample_id"] == b["sample_id"]
+        for key in set(a) - {"sample_id"}:  # the same reads and the same float32 operations
+            assert torch.equal(a[key], b[key]), key
+
+
+def test_in_memory_auto_follows_the_size_rule(shard_dir, monkeypatch):
+    import r2pvae.data.dataset as dataset_module
+
+    small = ShardDataset(shard_dir, "density", ("high",), None, "train")
+    assert small.in_memory  # a few kB
+    monkeypatch.setattr(dataset_module, "IN_MEMORY_LIMIT_BYTES", small.nbytes() - 1)
+    assert not ShardDataset(shard_dir, "density", ("high",), None, "train").in_memory
+    with pytest.raises(ValueError, match="in_memory"):
+        ShardDataset(shard_dir, "density", ("high",), None, "train", in_memory="yes")

@@ -20,11 +20,14 @@ class ShardDataModule(pl.LightningDataModule):
         times: None (last stored time), ``"all"`` (time series as channels) or seconds.
         target: ``parameters`` (VAE) or ``density`` (R2D-Net).
         batch_size: samples per batch. num_workers: DataLoader worker processes.
+        in_memory: ``auto`` (hold a split in RAM when it fits, see :mod:`r2pvae.data.dataset`),
+            ``true`` or ``false`` (read item by item from the shards).
     """
 
     def __init__(self, paths: str | list[str], observable: str = "density",
                  velocities: Sequence[str] = ("high",), times: str | list[float] | None = None,
-                 target: str = "parameters", batch_size: int = 32, num_workers: int = 0):
+                 target: str = "parameters", batch_size: int = 32, num_workers: int = 0,
+                 in_memory: bool | str = "auto"):
         super().__init__()
         if batch_size <= 0:
             raise ValueError(f"batch_size: must be positive, got {batch_size}")
@@ -36,7 +39,8 @@ class ShardDataModule(pl.LightningDataModule):
         if split not in self._sets:
             h = self.hparams
             self._sets[split] = ShardDataset(h.paths, h.observable, h.velocities, h.times,
-                                             split=split, target=h.target)
+                                             split=split, target=h.target,
+                                             in_memory=h.in_memory)
         return self._sets[split]
 
     @property

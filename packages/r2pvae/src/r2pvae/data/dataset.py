@@ -1,8 +1,12 @@
-"""Lazy, worker-safe reading of dataset shards (schema: :mod:`r2pvae.data.schema`).
+"""Reading dataset shards (schema: :mod:`r2pvae.data.schema`): in memory or item by item.
 
-Each item is read from disk when asked for; open HDF5 handles are per process (reopened after
-a DataLoader worker forks or spawns), so memory stays bounded by one item plus h5py's chunk
-cache, whatever the dataset size.
+Rule (``in_memory="auto"``): a split whose network inputs (and targets), as float32, take at
+most ``IN_MEMORY_LIMIT_BYTES`` (2 GiB) is read whole, one HDF5 read per array and shard, and
+served from memory; a larger split is read one item at a time, with open HDF5 handles per
+process (reopened after a DataLoader worker forks or spawns), so memory stays bounded by one
+item plus h5py's chunk cache. Every ``demo`` and ``study`` split fits (a 16 × 122 study split
+of 4,000 samples at two speeds: 0.3 GB); the paper's 8,000 × 2 × 488 × 128 radiographs
+(4 GB) are read lazily.
 """
 
 from __future__ import annotations
@@ -17,7 +21,11 @@ import torch
 from torch.utils.data import Dataset
 
 from r2pvae.data.normalization import OBSERVABLES, normalize_density, normalize_input
-from r2pvae.data.schema import (
+
+#: largest split (bytes of float32 inputs and targets) that ``in_memory="auto"`` holds in RAM
+IN_MEMORY_LIMIT_BYTES = 2 * 1024**3
+
+from r2pvae.data.schema import (  # noqa: E402
     SPLITS,
     SchemaError,
     ShardLayout,
@@ -82,7 +90,8 @@ class ShardDataset(Dataset):
 
     def __init__(self, paths: str | Sequence[str], observable: str = "density",
                  velocities: Sequence[str] = ("high",), times: str | Sequence[float] | None = None,
-                 split: str | None = "train", target: str = "parameters"):
+                 split: str | None = "train", target: str = "parameters",
+                 in_memory: bool | str = "auto"):
         if observable not in OBSERVABLES:
             raise ValueError(f"observable: unknown {observable!r}, expected one of {OBSERVABLES}")
         if split is not None and split not in SPLITS:
@@ -103,6 +112,43 @@ class ShardDataset(Dataset):
                     rows = rows[np.asarray(f["split"]) == SPLITS.index(split)]
                 self.index += [(i, int(r)) for r in rows]
         self.time_index = select_times(self.layout, times)
+        if in_memory not in (True, False, "auto"):
+            raise ValueError(f"in_memory: expected true, false or 'auto', got {in_memory!r}")
+        self.in_memory = (self.nbytes() <= IN_MEMORY_LIMIT_BYTES if in_memory == "auto"
+                          else bool(in_memory))
+        self._memory = self._preload() if self.in_memory else None
+
+    def nbytes(self) -> int:
+        """Bytes of this split's inputs (and density targets) as float32."""
+        h, w = self.image_shape
+        per_item = self.channels * h * w * 4
+        if self.target == "density":
+            per_item += self.channels * h * self.layout.nr * 4
+        return per_item * len(self.index)
+
+    def _preload(self) -> dict[str, np.ndarray]:
+        """The whole split, normalised, one read per array and shard."""
+        parts: dict[str, list[np.ndarray]] = {"x": [], "theta": [], "sample_id": [], "y": []}
+        for i, path in enumerate(self.paths):
+            rows = np.array([r for j, r in self.index if j == i], dtype=np.intp)
+            if rows.size == 0:
+                continue
+            with h5py.File(path, "r") as f:
+                parts["x"].append(self._stack_all(
+                    f, rows, lambda v: field_key(self.observable, v),
+                    lambda a: normalize_input(a, self.observable)))
+                parts["theta"].append(np.asarray(f["parameters"][()], np.float64)[rows])
+                parts["sample_id"].append(np.asarray(f["sample_id"][()])[rows])
+                if self.target == "density":
+                    parts["y"].append(self._stack_all(
+                        f, rows, lambda v: density_path("aluminum", v), normalize_density))
+        return {k: np.concatenate(v) for k, v in parts.items() if v}
+
+    def _stack_all(self, f: h5py.File, rows: np.ndarray, key_of, normalize) -> np.ndarray:
+        t = self.time_index
+        return np.concatenate(
+            [np.asarray(normalize(f[key_of(v)][()][rows][:, t]), np.float32)
+             for v in self.velocities], axis=1)
 
     def _check(self, f: h5py.File, path: Path) -> ShardLayout:
         layout = read_layout(f)
@@ -140,6 +186,14 @@ class ShardDataset(Dataset):
         return np.concatenate([normalize(f[key_of(v)][row][t]) for v in self.velocities], axis=0)
 
     def __getitem__(self, item: int) -> dict:
+        if self._memory is not None:
+            m = self._memory
+            out = {"x": torch.from_numpy(m["x"][item]),
+                   "theta": torch.from_numpy(m["theta"][item]),
+                   "sample_id": int(m["sample_id"][item])}
+            if self.target == "density":
+                out["y"] = torch.from_numpy(m["y"][item])
+            return out
         i, row = self.index[item]
         f = self._file(i)
         x = self._stack(f, row, lambda v: field_key(self.observable, v),
