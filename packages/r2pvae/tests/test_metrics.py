@@ -70,3 +70,30 @@ def test_figures_are_written(tmp_path):
     posterior_histograms(samples[0], true[0], names, tmp_path / "posterior.png")
     for name in ("parity", "calibration", "posterior"):
         assert (tmp_path / f"{name}.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_sbc_ranks_uniform_for_a_calibrated_posterior_and_not_for_a_narrow_one():
+    from r2pvae.metrics import rank_uniformity, sbc_ranks
+
+    rng = np.random.default_rng(0)
+    n, s = 2000, 99
+    centre = rng.normal(size=(n, 2))  # posterior N(centre, 1); truth drawn from it
+    truth = centre + rng.normal(size=(n, 2))
+    good = centre[:, None, :] + rng.normal(size=(n, s, 2))
+    narrow = centre[:, None, :] + 0.5 * rng.normal(size=(n, s, 2))
+    ranks = sbc_ranks(good, truth)
+    assert ranks.min() >= 0 and ranks.max() <= s
+    _, p_good = rank_uniformity(ranks, s)
+    _, p_narrow = rank_uniformity(sbc_ranks(narrow, truth), s)
+    assert np.all(p_good > 0.001) and np.all(p_narrow < 1e-6)
+
+
+def test_rank_uniformity_p_value_matches_the_chi2_distribution():
+    """Wilson–Hilferty against scipy's exact χ² survival function."""
+    from scipy.stats import chi2
+
+    from r2pvae.metrics import rank_uniformity
+
+    ranks = np.repeat(np.arange(10), [30, 20, 25, 15, 30, 20, 25, 15, 10, 10])[:, None]
+    stat, p = rank_uniformity(ranks, 9, bins=10)
+    assert p[0] == pytest.approx(chi2.sf(stat[0], 9), rel=0.05, abs=1e-4)

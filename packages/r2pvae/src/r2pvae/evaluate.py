@@ -9,8 +9,19 @@ from pathlib import Path
 import numpy as np
 
 from r2pvae.inference import Posterior
-from r2pvae.metrics import DEFAULT_LEVELS, binomial_band, coverage, mape, pearson_r
-from r2pvae.plots import calibration_plot, parity_plot, posterior_histograms
+from r2pvae.metrics import (
+    DEFAULT_LEVELS,
+    binomial_band,
+    coverage,
+    mape,
+    pearson_r,
+    rank_uniformity,
+    sbc_ranks,
+)
+from r2pvae.plots import calibration_plot, parity_plot, posterior_histograms, rank_histograms
+
+#: bins of the SBC rank histograms and their χ² test
+SBC_BINS = 10
 
 
 def evaluate(post: Posterior, x, truth: np.ndarray, out_dir: str | os.PathLike | None = None,
@@ -18,8 +29,9 @@ def evaluate(post: Posterior, x, truth: np.ndarray, out_dir: str | os.PathLike |
     """Posterior of every input x (normalised, (N, C, H, W)) against ``truth`` (N, D), CGS.
 
     Returns per-parameter Pearson r and MAPE (%) of the posterior mean, central-interval
-    coverage per parameter and overall at DEFAULT_LEVELS with the 95% binomial band. With
-    ``out_dir``: ``metrics.json``, ``parity.png``, ``calibration.png`` and
+    coverage per parameter and overall at DEFAULT_LEVELS with the 95% binomial band, and SBC
+    rank χ² p-values per parameter (with at least 20 cases). With ``out_dir``:
+    ``metrics.json``, ``parity.png``, ``calibration.png``, ``sbc_ranks.png`` and
     ``posterior_median_case.png`` (the case of median z-scored L2 error, as in the paper).
     """
     samples = post.sample(x, n, seed)
@@ -35,12 +47,17 @@ def evaluate(post: Posterior, x, truth: np.ndarray, out_dir: str | os.PathLike |
         "coverage": {name: per[:, d].tolist() for d, name in enumerate(names)},
         "coverage_overall": overall.tolist(), "band_lower": lo.tolist(), "band_upper": hi.tolist(),
     }
+    ranks = sbc_ranks(samples, truth)
+    if truth.shape[0] >= 2 * SBC_BINS:
+        _, p_value = rank_uniformity(ranks, n, SBC_BINS)
+        result["sbc_p_value"] = dict(zip(names, p_value.tolist(), strict=True))
     if out_dir is not None:
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         (out / "metrics.json").write_text(json.dumps(result, indent=2))
         parity_plot(mean, truth, names, out / "parity.png")
         calibration_plot(samples, truth, names, out / "calibration.png")
+        rank_histograms(ranks, n, names, out / "sbc_ranks.png", SBC_BINS)
         std = post.module.stats.std.numpy()
         err = np.linalg.norm((mean - truth) / std, axis=1)
         case = int(np.argsort(err)[len(err) // 2])

@@ -7,6 +7,10 @@
   parameters pooled), at levels 0.05 … 0.95.
 * Monte-Carlo band: the central 95% range of the coverage a perfectly calibrated posterior
   would show on N independent cases, Binomial(N, level) / N (exact quantiles).
+* SBC ranks (Talts et al. 2018, "Validating Bayesian inference algorithms with
+  simulation-based calibration"): the rank of each true value among its posterior samples; a
+  calibrated posterior gives ranks uniform on 0 … S. Uniformity per parameter by Pearson's χ²
+  over equal bins, its p-value by the Wilson–Hilferty normal approximation of χ².
 * Density errors (g/cm³): RMSE, MAE and L∞ on the whole field or inside an ROI box.
 """
 
@@ -59,6 +63,26 @@ def binomial_band(n: int, levels: Sequence[float] = DEFAULT_LEVELS, mass: float 
         lo.append(np.searchsorted(cdf, (1 - mass) / 2) / n)
         hi.append(np.searchsorted(cdf, (1 + mass) / 2) / n)
     return np.array(lo), np.array(hi)
+
+
+def sbc_ranks(samples: np.ndarray, true: np.ndarray) -> np.ndarray:
+    """Rank of each truth among its posterior samples: (N, S, D), (N, D) → (N, D) in 0 … S."""
+    return np.sum(samples < true[:, None, :], axis=1)
+
+
+def rank_uniformity(ranks: np.ndarray, n_samples: int, bins: int = 10
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """χ² statistic and its p-value per parameter for ranks (N, D) in 0 … n_samples."""
+    if ranks.shape[0] < 2 * bins:
+        raise ValueError(f"rank_uniformity: {ranks.shape[0]} cases are too few for {bins} bins")
+    edges = np.linspace(0, n_samples + 1, bins + 1)
+    counts = np.stack([np.histogram(ranks[:, d], edges)[0] for d in range(ranks.shape[1])], 1)
+    expected = ranks.shape[0] / bins
+    chi2 = ((counts - expected) ** 2 / expected).sum(0)
+    k = bins - 1
+    z = ((chi2 / k) ** (1 / 3) - (1 - 2 / (9 * k))) / math.sqrt(2 / (9 * k))
+    p = np.array([0.5 * math.erfc(v / math.sqrt(2)) for v in z])
+    return chi2, p
 
 
 def density_errors(pred: np.ndarray, true: np.ndarray, z: np.ndarray | None = None,

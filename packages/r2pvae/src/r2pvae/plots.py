@@ -78,3 +78,19 @@ def posterior_histograms(samples: np.ndarray, true: np.ndarray | None, names: Se
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def rank_histograms(ranks: np.ndarray, n_samples: int, names: Sequence[str],
+                    path: str | os.PathLike, bins: int = 10) -> None:
+    """SBC rank histograms per parameter with the 95% band of uniform ranks (binomial)."""
+    lo, hi = binomial_band(ranks.shape[0], [1.0 / bins])
+    fig, axes = _grid(len(names))
+    edges = np.linspace(0, n_samples + 1, bins + 1)
+    for d, (ax, name) in enumerate(zip(axes, names, strict=False)):
+        ax.axhspan(lo[0] * ranks.shape[0], hi[0] * ranks.shape[0], color="0.85")
+        ax.hist(ranks[:, d], bins=edges, color="C0", alpha=0.85)
+        ax.set_title(_label(name), fontsize=9)
+        ax.set_xlabel("rank of truth", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
