@@ -1,0 +1,44 @@
+# The study's smoke run (`nox -s demo`): the whole pipeline in ≤ 15 minutes on a 2-core
+# machine from a clean clone (installs and Numba compilation included). Too small to reproduce
+# the paper's findings in full (see the `study` scale); it shows the pipeline runs and learns.
+name: demo
+label: smoke run of the study (8 × 61 grid, 1,000 vectors, 60 epochs)
+dataset:
+  config: demo                 # workflows/configs/dataset_demo.yaml, with these overrides:
+  set:
+    name: study-demo
+    n_samples: 1000
+    shard_size: 250
+    split: {train: 0.75, validation: 0.10, test: 0.15}   # 150 test cases
+    scene.nr: 8
+    scene.nz: 61
+    scene.times: series        # the paper's 0, 2, ..., 12 µs (for the time-series input)
+  workers: null                # every core
+train:
+  experiments: [d2p_low, d2p_medium, d2p_high, d2p_high_time_series, d2p_high_medium,
+                d2p_high_low, r2p_clean, r2p_noisy]
+  set:                         # beside the shipped (paper) configs: fewer epochs, a faster
+    trainer.max_epochs: 60     # learning rate for so few, no loader processes (the split is
+    model.init_args.lr: 1.0e-3 # held in memory), a cosine decay for a fixed-length run
+    model.init_args.lr_schedule: cosine
+    data.num_workers: 0
+    data.batch_size: 32
+    trainer.enable_progress_bar: true
+evaluate:
+  n_posterior: 500
+  seed: 0
+report:
+  simulator_error: >-
+    at 8 × 61 the solver's aluminium density at 12 µs lies further from the 128 × 976
+    reference than the 16 × 122 row of the accuracy-against-cost table (L1 0.20 g/cm³ at the
+    high speed, 0.055 at the low; BENCHMARKS.md "Flyer plate: accuracy against cost")
+  scale_note: a smoke run; its numbers show that the pipeline learns, not the paper's findings
+  differences:
+    - "grid 8 × 61 (0.2 cm cells) instead of the paper's 64 × 488: the compaction and elastic
+      fronts span a few cells, so parameters that move them by less than a cell (cs, s, n, pe)
+      are barely visible"
+    - "1,000 vectors (750 for training) and 60 epochs instead of 10,000 and up to 2,000"
+    - "the encoder is two blocks deep on 8 × 61 inputs (the depth rule of
+      r2pvae.models.blocks.auto_depth; five at 64 × 488)"
+    - "our own open hydrocode, not CTH; the simulator's continuity floor is not yet below the
+      reconstruction errors (see packages/hydro/docs/solver.md)"

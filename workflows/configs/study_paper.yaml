@@ -1,0 +1,27 @@
+# The paper's scale: 10,000 vectors × 3 speeds at 64 × 488 with the paper's network (the depth
+# rule gives its five blocks there) and the shipped configs as they are (2,000 epochs, early
+# stopping, four loader workers). Generation on a cluster as a SLURM array of 8 parts of 32
+# cores (`study.py run paper` writes OUT/generate/slurm_array.sh and stops with exit 3 until
+# the merged dataset is there); training through Lightning on 8 GPUs with DDP.
+name: paper
+label: the paper's scale (64 × 488, 10,000 vectors; cluster and GPUs)
+dataset:
+  config: paper                # workflows/configs/dataset_paper.toml as it is
+  set: {}
+  cluster: {parts: 8, cpus_per_task: 32, hours: 12}
+train:
+  experiments: [d2p_low, d2p_medium, d2p_high, d2p_high_time_series, d2p_high_medium,
+                d2p_high_low, r2p_clean, r2p_noisy]
+  set:
+    trainer.accelerator: gpu
+    trainer.devices: 8
+    trainer.strategy: ddp
+evaluate:
+  n_posterior: 1000
+  seed: 0
+report:
+  simulator_error: >-
+    64 × 488: L1 0.045 g/cm³ (high speed) and 0.0067 (low) from the 128 × 976 reference at
+    12 µs (BENCHMARKS.md "Flyer plate: accuracy against cost")
+  differences:
+    - "our own open hydrocode, not CTH"

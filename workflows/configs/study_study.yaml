@@ -1,0 +1,47 @@
+# The study scale: the paper's findings reproduced in pattern on one 2-core machine in about
+# 90 minutes, resumable stage by stage. Chosen from measured costs (BENCHMARKS.md):
+#   generation  ~0.75 CPU s per sample at 16 × 122 (three speeds, 12 µs each)
+#               -> 5,000 samples ≈ 31 min on two workers;
+#   training    D2P ~760 samples/s per core at 16 × 122 (in memory), R2P ~415
+#               -> 4,000 training samples × 60 epochs: six D2P ≈ 32 min, two R2P ≈ 19 min;
+#   evaluation  a few ms per test case.
+# 32 × 244 (1.2–1.4 s per run, four times the training cost per sample) does not fit.
+name: study
+label: the paper's study in pattern (16 × 122 grid, 5,000 vectors, 60 epochs)
+dataset:
+  config: demo
+  set:
+    name: study
+    n_samples: 5000
+    shard_size: 250
+    split: {train: 0.8, validation: 0.1, test: 0.1}       # 500 test cases
+    scene.nr: 16
+    scene.nz: 122
+    scene.times: series
+  workers: null
+train:
+  experiments: [d2p_low, d2p_medium, d2p_high, d2p_high_time_series, d2p_high_medium,
+                d2p_high_low, r2p_clean, r2p_noisy]
+  set:                         # beside the shipped (paper) configs, what a 90-minute run needs
+    trainer.max_epochs: 60
+    model.init_args.lr: 1.0e-3
+    model.init_args.lr_schedule: cosine
+    data.num_workers: 0        # the split is held in memory; loader processes only cost
+    data.batch_size: 64
+evaluate:
+  n_posterior: 1000
+  seed: 0
+report:
+  simulator_error: >-
+    16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.20 g/cm³ (high
+    speed) and 0.055 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Flyer plate:
+    accuracy against cost")
+  scale_note: every stage resumable; wall times and load beside each stage below
+  differences:
+    - "grid 16 × 122 (0.1 cm cells) instead of 64 × 488: fronts span fewer cells, so the
+      parameters that move them by little (cs, s, n) are harder to see than in the paper"
+    - "5,000 vectors (4,000 for training) and 60 epochs with a cosine learning-rate decay
+      instead of 10,000 and up to 2,000 epochs with early stopping"
+    - "the encoder is three blocks deep on 16 × 122 density (four on radiographs), by the
+      depth rule of r2pvae.models.blocks.auto_depth"
+    - "our own open hydrocode, not CTH"

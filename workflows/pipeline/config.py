@@ -1,0 +1,184 @@
+"""Study configs: which dataset, which trainings, how many posterior samples, at which scale.
+
+A study config (YAML; `demo`, `study` and `paper` are shipped as `configs/study_<name>.yaml`):
+
+```yaml
+name: demo
+label: smoke run of the study          # the report's subtitle
+dataset:
+  config: demo                         # a workflows/datagen config (name or file)
+  set: {n_samples: 1000, scene.nr: 8}  # its dotted overrides
+  workers: null                        # local processes (null: every core)
+  cluster: null                        # paper scale: {parts: 8} -> a SLURM array of 8 parts
+train:
+  experiments: [d2p_low, ..., r2p_noisy]   # shipped r2pvae configs (the paper's tables)
+  set: {trainer.max_epochs: 40}            # r2pvae fit flags applied to every experiment
+evaluate: {n_posterior: 500, seed: 0}
+report: {simulator_error: "...", scale_note: "..."}
+```
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+STAGES = ("generate", "train", "evaluate", "report")
+
+#: the experiments of the paper's two inference tables: experiment (a shipped r2pvae config)
+#: → (table, row). The radiograph table's "density" row is the design table's high + low.
+EXPERIMENTS: dict[str, tuple[str, str]] = {
+    "d2p_low": ("design", "low"),
+    "d2p_medium": ("design", "medium"),
+    "d2p_high": ("design", "high"),
+    "d2p_high_time_series": ("design", "high_time_series"),
+    "d2p_high_medium": ("design", "high_and_medium"),
+    "d2p_high_low": ("design", "high_and_low"),
+    "r2p_clean": ("radiograph", "clean_radiograph"),
+    "r2p_noisy": ("radiograph", "noisy_radiograph"),
+}
+
+
+class StudyConfigError(ValueError):
+    """A bad study config; the message names the key."""
+
+    def __init__(self, key: str, message: str) -> None:
+        super().__init__(f"study config: {key}: {message}")
+
+
+@dataclass(frozen=True)
+class DatasetStage:
+    config: str = "demo"
+    set: dict[str, Any] = field(default_factory=dict)
+    workers: int | None = None
+    cluster: dict[str, Any] | None = None
+
+
+@dataclass(frozen=True)
+class TrainStage:
+    experiments: tuple[str, ...] = tuple(EXPERIMENTS)
+    set: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class EvaluateStage:
+    n_posterior: int = 1000
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    name: str
+    label: str
+    dataset: DatasetStage
+    train: TrainStage
+    evaluate: EvaluateStage
+    report: dict[str, Any] = field(default_factory=dict)
+
+    def section(self, stage: str) -> dict[str, Any]:
+        """The config section a stage depends on (plain JSON types)."""
+        part = {"generate": self.dataset, "train": self.train, "evaluate": self.evaluate,
+                "report": self.report}[stage]
+        return json.loads(json.dumps(part if isinstance(part, dict) else asdict(part)))
+
+    def digest(self, stage: str, upstream: str = "") -> str:
+        """SHA-256 of the stage's section and the digest of the stage before it."""
+        text = json.dumps({"section": self.section(stage), "upstream": upstream},
+                          sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _mapping(document: Mapping[str, Any], key: str) -> dict[str, Any]:
+    value = document.get(key, {}) or {}
+    if not isinstance(value, Mapping):
+        raise StudyConfigError(key, f"must be a mapping, got {value!r}")
+    return dict(value)
+
+
+def _reject_unknown(section: Mapping[str, Any], allowed: set[str], where: str) -> None:
+    unknown = sorted(set(section) - allowed)
+    if unknown:
+        raise StudyConfigError(f"{where}{unknown[0]}", f"unknown key (allowed: {sorted(allowed)})")
+
+
+def from_mapping(document: Mapping[str, Any]) -> StudyConfig:
+    """Validate a study config document."""
+    _reject_unknown(document, {"name", "label", "dataset", "train", "evaluate", "report"}, "")
+    if not isinstance(document.get("name"), str) or not document["name"]:
+        raise StudyConfigError("name", "is required (a non-empty string)")
+    data, train, ev = (_mapping(document, k) for k in ("dataset", "train", "evaluate"))
+    _reject_unknown(data, {"config", "set", "workers", "cluster"}, "dataset.")
+    _reject_unknown(train, {"experiments", "set"}, "train.")
+    _reject_unknown(ev, {"n_posterior", "seed"}, "evaluate.")
+    experiments = tuple(train.get("experiments", EXPERIMENTS))
+    for name in experiments:
+        if name not in EXPERIMENTS:
+            raise StudyConfigError("train.experiments",
+                                   f"unknown {name!r} (known: {', '.join(EXPERIMENTS)})")
+    n_posterior = ev.get("n_posterior", 1000)
+    if not isinstance(n_posterior, int) or n_posterior < 2:
+        raise StudyConfigError("evaluate.n_posterior",
+                               f"must be an integer ≥ 2, got {n_posterior!r}")
+    workers = data.get("workers")
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise StudyConfigError("dataset.workers", f"must be null or ≥ 1, got {workers!r}")
+    return StudyConfig(
+        name=document["name"], label=str(document.get("label", "")),
+        dataset=DatasetStage(str(data.get("config", "demo")), _mapping(data, "set"), workers,
+                             data.get("cluster")),
+        train=TrainStage(experiments, _mapping(train, "set")),
+        evaluate=EvaluateStage(n_posterior, int(ev.get("seed", 0))),
+        report=_mapping(document, "report"),
+    )
+
+
+def resolve_path(name_or_path: str | Path) -> Path:
+    """A shipped study config by name, or a YAML file."""
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise StudyConfigError("config", f"no such file {str(path)!r}")
+        return path
+    candidate = CONFIG_DIR / f"study_{name_or_path}.yaml"
+    if candidate.is_file():
+        return candidate
+    named = sorted(p.stem.removeprefix("study_") for p in CONFIG_DIR.glob("study_*.yaml"))
+    raise StudyConfigError("config", f"{str(name_or_path)!r} is neither a .yaml file nor a "
+                                     f"shipped study ({', '.join(named)})")
+
+
+def set_dotted(document: dict[str, Any], key: str, value: Any) -> None:
+    """document[a][b][c] = value for key 'a.b.c'; the study's own sections only go two deep
+    (`dataset.set.scene.nr` sets the override 'scene.nr' of the dataset)."""
+    parts = key.split(".")
+    if len(parts) >= 3 and parts[1] == "set":  # dataset.set.scene.nr → set["scene.nr"]
+        document.setdefault(parts[0], {}).setdefault("set", {})[".".join(parts[2:])] = value
+        return
+    node = document
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+        if not isinstance(node, dict):
+            raise StudyConfigError(key, "does not name a mapping")
+    node[parts[-1]] = value
+
+
+def load(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> StudyConfig:
+    """A validated study config with dotted `overrides` applied."""
+    import yaml
+
+    path = resolve_path(name_or_path)
+    try:
+        document = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    except yaml.YAMLError as error:
+        raise StudyConfigError(str(path), f"is not valid YAML ({str(error).splitlines()[0]})"
+                               ) from None
+    if not isinstance(document, dict):
+        raise StudyConfigError(str(path), "must hold a mapping of keys")
+    for key, value in (overrides or {}).items():
+        set_dotted(document, key, value)
+    return from_mapping(document)

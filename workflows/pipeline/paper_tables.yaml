@@ -1,0 +1,34 @@
+# The seed paper's inference tables, the project's own copy (the report sets ours beside them).
+# Source: "Learning robust parameter inference and density reconstruction in flyer plate impact
+# experiments" (D2P-VAE from density: table "D2P-VAE from density"; R2P-VAE: table "R2P-VAE").
+# Parameters in the order of `inferred_parameters`; corr = Pearson r, mape in percent.
+# 10,000 parameter vectors x 3 speeds at 64 x 488 (split 8,000 / 1,000 / 1,000), CTH.
+inferred_parameters: [rho0, rho_p, cs, s, gamma0, ps, pe, ce, n]
+dataset:
+  samples: 10000
+  split: {train: 8000, validation: 1000, test: 1000}
+  simulations: 30000
+d2p_density_table:
+  corr:
+    low: [0.997, 0.996, 0.843, -0.011, 0.995, 1.0, 1.0, 1.0, 0.988]
+    medium: [0.996, 0.995, 0.025, 0.029, 0.971, 0.987, 0.989, 1.0, 0.23]
+    high: [0.999, 0.998, 0.86, 0.951, 0.999, 0.031, 0.562, 0.937, 0.034]
+    high_time_series: [0.999, 0.999, 0.98, 0.998, 1.0, 0.051, 0.484, 0.971, 0.021]
+    high_and_medium: [0.999, 0.998, 0.883, 0.936, 0.998, 0.988, 0.982, 1.0, 0.152]
+    high_and_low: [0.999, 0.998, 0.922, 0.953, 0.999, 1.0, 0.998, 1.0, 0.977]
+  mape:
+    low: [0.078, 0.084, 0.114, 1.138, 0.241, 0.332, 0.408, 0.297, 0.457]
+    medium: [0.074, 0.08, 0.239, 1.086, 0.571, 2.841, 1.256, 0.276, 3.638]
+    high: [0.042, 0.046, 0.115, 0.318, 0.114, 20.19, 13.67, 9.175, 3.751]
+    high_time_series: [0.032, 0.042, 0.045, 0.059, 0.048, 20.77, 14.73, 6.551, 3.767]
+    high_and_medium: [0.044, 0.045, 0.105, 0.351, 0.136, 2.767, 1.562, 0.343, 3.684]
+    high_and_low: [0.048, 0.05, 0.086, 0.305, 0.113, 0.604, 0.924, 0.505, 0.814]
+r2p_table:
+  corr:
+    density: [0.999, 0.998, 0.922, 0.953, 0.999, 1.0, 0.998, 1.0, 0.977]
+    clean_radiograph: [1.0, 1.0, 0.791, 0.906, 0.997, 0.999, 0.984, 1.0, 0.927]
+    noisy_radiograph: [0.997, 0.998, 0.473, 0.474, 0.988, 0.983, 0.858, 1.0, 0.188]
+  mape:
+    density: [0.048, 0.05, 0.086, 0.305, 0.113, 0.604, 0.924, 0.505, 0.814]
+    clean_radiograph: [0.022, 0.016, 0.135, 0.42, 0.167, 0.826, 2.704, 0.497, 1.213]
+    noisy_radiograph: [0.066, 0.054, 0.206, 0.951, 0.373, 3.488, 8.482, 0.567, 3.658]

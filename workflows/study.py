@@ -1,0 +1,118 @@
+"""The paper's study end to end: generate → train → evaluate → report.
+
+    python workflows/study.py run demo --out out/demo          # smoke run, ≤ 15 min here
+    python workflows/study.py run study --out out/study        # the reproduction, ~90 min
+    python workflows/study.py run paper --out /scratch/study   # cluster + GPUs (see config)
+    python workflows/study.py run demo --out out/demo --from evaluate   # redo from a stage
+    python workflows/study.py plan paper --out /scratch/study  # print every stage's commands
+    python workflows/study.py report out/demo                  # rewrite the report
+
+`CONFIG` is `demo`, `study`, `paper` (configs/study_<name>.yaml) or a .yaml file; `-s
+key=value` overrides a dotted key (`-s dataset.set.n_samples=200 -s evaluate.n_posterior=100`).
+A rerun skips every stage whose outputs exist and match. Exit status: 0 done, 2 bad input,
+3 a stage must run on a cluster first (the message says what to submit). See
+workflows/README.md "The study pipeline".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shlex
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # the dataset's workers: one core each
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from pipeline import config as study_config  # noqa: E402
+from pipeline.config import STAGES, StudyConfigError  # noqa: E402
+
+
+def _overrides(pairs: list[str]) -> dict:
+    import yaml
+
+    result = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise StudyConfigError(pair, "override must be KEY=VALUE")
+        result[key] = yaml.safe_load(value)
+    return result
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="study.py", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, text in (("run", "run (or resume) the study"),
+                       ("plan", "print the commands of every stage")):
+        p = sub.add_parser(name, help=text)
+        p.add_argument("config", help="demo | study | paper | a .yaml file")
+        p.add_argument("--out", required=True, type=Path, help="study directory")
+        p.add_argument("-s", "--set", action="append", default=[], metavar="KEY=VALUE",
+                       help="override a config key (repeatable)")
+        if name == "run":
+            p.add_argument("--from", dest="from_stage", choices=STAGES, default=None,
+                           help="redo this stage and every one after it")
+    report = sub.add_parser("report", help="rewrite OUT/report/report.md from saved outputs")
+    report.add_argument("out", type=Path)
+    return parser
+
+
+def _save_config(out: Path, args: argparse.Namespace) -> None:
+    from pipeline.manifest import write_json
+
+    write_json(out / "study.json", {"config": args.config, "set": args.set})
+
+
+def _load_saved(out: Path) -> study_config.StudyConfig:
+    path = out / "study.json"
+    if not path.is_file():
+        raise StudyConfigError(str(out), "holds no study (no study.json); run `study.py run` first")
+    saved = json.loads(path.read_text())
+    return study_config.load(saved["config"], _overrides(saved["set"]))
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    from pipeline import runner
+    from pipeline.report_stage import write_report
+
+    try:
+        if args.command == "report":
+            print(f"report: {write_report(_load_saved(args.out), args.out)}")
+            return 0
+        config = study_config.load(args.config, _overrides(args.set))
+        if args.command == "plan":
+            for stage, commands in runner.plan(config, args.out).items():
+                for command in commands:
+                    print(f"{stage}: {shlex.join(command)}")
+            return 0
+        from pipeline.generate_stage import dataset_document
+
+        dataset_document(config)  # the dataset config is checked before anything is written
+        args.out.mkdir(parents=True, exist_ok=True)
+        _save_config(args.out, args)
+        start = time.perf_counter()
+        runner.run(config, args.out, args.from_stage)
+        print(f"study {config.name}: done in {(time.perf_counter() - start) / 60:.1f} min; "
+              f"report: {args.out / 'report' / 'report.md'}")
+        return 0
+    except runner.ClusterStageError as error:
+        print(error, file=sys.stderr)
+        return 3
+    except subprocess.CalledProcessError as error:
+        print(f"error: a stage's command failed (exit {error.returncode}): "
+              f"{shlex.join(map(str, error.cmd))}", file=sys.stderr)
+        return 1
+    except (StudyConfigError, ValueError, FileNotFoundError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
