@@ -98,7 +98,16 @@ def bench(session: nox.Session) -> None:
 
 @nox.session(python=PYTHON)
 def demo(session: nox.Session) -> None:
-    """The main job: the most complete real pipeline the project can run today."""
+    """The main job: the study's smoke run (generate → train → evaluate → report) at its
+    `demo` scale; the report is `out/demo/report/report.md`. Rerunning resumes."""
     _install(session, *PACKAGES, groups=("workflows",))
     out = os.environ.get("DEMO_OUT", "out/demo")
+    session.run("python", "workflows/study.py", "run", "demo", "--out", out, *session.posargs)
+
+
+@nox.session(python=PYTHON)
+def flyer(session: nox.Session) -> None:
+    """The paper's flyer-plate scene alone: impedance match, one 64 × 488 run, radiographs."""
+    _install(session, *PACKAGES, groups=("workflows",))
+    out = os.environ.get("FLYER_OUT", "out/flyer")
     session.run("python", "workflows/demo.py", "--out", out, *session.posargs)

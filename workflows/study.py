@@ -18,19 +18,18 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shlex
 import subprocess
 import sys
 import time
 from pathlib import Path
 
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")  # the dataset's workers: one core each
+# No thread settings here: generate.py keeps its workers single-threaded itself, while training
+# and evaluation use every core torch sees.
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from pipeline import config as study_config  # noqa: E402
-from pipeline.config import STAGES, StudyConfigError  # noqa: E402
+from pipeline import config as study_config
+from pipeline.config import STAGES, StudyConfigError
 
 
 def _overrides(pairs: list[str]) -> dict:
