@@ -128,7 +128,7 @@ def test_repair_then_rerun_remakes_a_corrupt_shard(finished, config_file, tmp_pa
 @pytest.mark.parametrize(("setting", "named"), [
     ("scene.overrides={materials.aluminum.eos.rho0: 3.0}",
      "scene.overrides.materials.aluminum.eos.rho0"),
-    ("scene.overrides={regions.flyer.colour: red}", "scene.overrides"),
+    ("scene.overrides={regions.flyer.colour: red}", "scene.overrides.regions.flyer.colour"),
     ("radiography={spectrum: 9MeV}", "radiography"),
     ("radiography={disable: [glare]}", "radiography"),
     ("radiography={ranges: {gamma: {rate: [-5, 1]}}}", "radiography"),
@@ -205,7 +205,7 @@ def test_config_files_read_numbers_as_written(tmp_path):
 def test_a_yaml_syntax_error_names_the_file_on_one_line(tmp_path):
     path = tmp_path / "broken.yaml"
     path.write_text("name: c\nn_samples: [2\n", encoding="utf-8")
-    with pytest.raises(ConfigError, match="broken.yaml"):
+    with pytest.raises(ConfigError, match=r"broken\.yaml"):
         load_config(path)
     result = cli("run", str(path), "--out", str(tmp_path / "d"), timeout=120)
     assert_one_line_error(result, "broken.yaml")

@@ -28,18 +28,19 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from datagen.check import DatasetError, check, merge  # noqa: E402
-from datagen.config import ConfigError, load_config  # noqa: E402
+from datagen.config import ConfigError, load_config, read_yaml  # noqa: E402
 
 
 def _overrides(pairs: list[str]) -> dict:
-    import yaml
-
     result = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
         if not sep or not key:
             raise ConfigError(pair, "override must be KEY=VALUE")
-        result[key] = yaml.safe_load(value)
+        try:
+            result[key] = read_yaml(value)
+        except ValueError as error:
+            raise ConfigError(key, f"value {value!r} is not valid YAML: {error}") from None
     return result
 
 

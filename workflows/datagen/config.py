@@ -10,6 +10,7 @@ import hashlib
 import itertools
 import json
 import math
+import re
 import tomllib
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
@@ -90,17 +91,50 @@ def load_config(name_or_path: str | Path, overrides: Mapping[str, Any] | None = 
     """
     path = resolve_config_path(name_or_path)
     text = path.read_text(encoding="utf-8")
-    if path.suffix == ".toml":
-        document = tomllib.loads(text)
-    else:
-        import yaml
-
-        document = yaml.safe_load(text)
+    try:
+        document = tomllib.loads(text) if path.suffix == ".toml" else read_yaml(text)
+    except (tomllib.TOMLDecodeError, ValueError) as error:
+        raise ConfigError(str(path), f"not valid {path.suffix[1:].upper()}: "
+                                     f"{_one_line(error)}") from None
     if not isinstance(document, dict):
         raise ConfigError(str(path), "must hold a mapping of keys")
     for key, value in (overrides or {}).items():
         _set_dotted(document, key, value)
     return from_mapping(document)
+
+
+#: Floats as YAML 1.2 and Python write them (YAML 1.1 wants a dot and a signed exponent:
+#: it reads `5.1e5` as a string).
+_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*\.[0-9_]*(?:[eE][-+]?[0-9]+)?"
+                    r"|\.[0-9][0-9_]*(?:[eE][-+]?[0-9]+)?|[0-9][0-9_]*[eE][-+]?[0-9]+)$")
+
+
+def _yaml_loader():
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        """SafeLoader that reads every decimal number with a dot or an exponent as a float."""
+
+    Loader.yaml_implicit_resolvers = {k: list(v) for k, v in
+                                      yaml.SafeLoader.yaml_implicit_resolvers.items()}
+    for first in "-+0123456789.":
+        Loader.yaml_implicit_resolvers.setdefault(first, []).insert(
+            0, ("tag:yaml.org,2002:float", _FLOAT))
+    return Loader
+
+
+def read_yaml(text: str) -> Any:
+    """Parse YAML with numbers read as written (`5.1e5` is a float); `ValueError` if invalid."""
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=_yaml_loader())
+    except yaml.YAMLError as error:
+        raise ValueError(_one_line(error)) from None
+
+
+def _one_line(error: Exception) -> str:
+    return " ".join(str(error).split())
 
 
 def resolve_config_path(name_or_path: str | Path) -> Path:

@@ -27,6 +27,7 @@ from .simulate import (
     Runner,
     SampleResult,
     SampleTask,
+    check_config,
     default_runner,
     grid_centres,
     layout_noise_names,
@@ -86,8 +87,7 @@ def shard_ids(config: DatasetConfig, index: int) -> list[int]:
 
 
 def prepare_out(config: DatasetConfig, out: Path) -> None:
-    """Create the directory, or check that it holds this config."""
-    store.make_dirs(out)
+    """Create the directory, or check that it holds this config (before touching it)."""
     path = out / "config.json"
     if path.exists():
         stored = from_mapping(store.read_json(path))
@@ -97,7 +97,8 @@ def prepare_out(config: DatasetConfig, out: Path) -> None:
             raise ConfigMismatchError(
                 f"{out} holds a dataset made with another config (differs in {diff}); "
                 "use a new out directory")
-    else:
+    store.make_dirs(out)
+    if not path.exists():
         store.write_json(path, config.to_dict())
 
 
@@ -113,6 +114,7 @@ def generate(config: DatasetConfig, out: str | Path, *, workers: int | None = No
         raise ValueError(f"--shard {part} --of {of}: need 0 ≤ shard < of")
     out = Path(out)
     start = time.perf_counter()
+    check_config(config)
     prepare_out(config, out)
     workers = workers or executors.available_cores()
     run = _Run(config, out, part, of)

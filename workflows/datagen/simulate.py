@@ -24,7 +24,7 @@ from hydro.solver import UnsupportedSceneError
 from r2pvae.data.schema import density_path, noise_path, radiograph_path
 from r2pvae.parameters import PARAMETER_NAMES
 
-from .config import DatasetConfig
+from .config import ConfigError, DatasetConfig
 from .sampling import noise_seed
 
 Runner = Callable[[Scene], xr.Dataset]
@@ -72,11 +72,48 @@ def scene_for(config: DatasetConfig, parameters: dict[str, float], velocity: str
     sc = config.scene
     for key in sc.overrides:
         if key.startswith(RESERVED_PREFIXES):
-            raise ValueError(f"scene.overrides.{key}: set by the generator per sample")
+            raise ConfigError(f"scene.overrides.{key}", "set by the generator per sample")
     times = list(sc.times)
     overrides = {**sc.overrides, "grid.nr": sc.nr, "grid.nz": sc.nz, "time.end": times[-1],
                  "time.outputs": times, **flyer_plate.overrides(velocity, parameters)}
     return load_scene(sc.name, overrides)
+
+
+def check_config(config: DatasetConfig) -> None:
+    """Everything a sample would find wrong with the config itself, before any sample runs.
+
+    The scene (name, `scene.overrides`) is built at every configured speed with the scene's
+    own aluminium, and the radiography settings image a small stand-in of its materials with
+    both noise presets; a `ConfigError` names the key.
+    """
+    scenes = [_configured_scene(config, velocity) for velocity in config.scene.velocities]
+    materials = list(scenes[0].materials)
+    _check_radiography(config, materials)
+
+
+def _configured_scene(config: DatasetConfig, velocity: str) -> Scene:
+    from hydro.scene import SceneError
+
+    try:
+        return scene_for(config, {}, velocity)
+    except SceneError as error:
+        text = " ".join(str(error).split())
+        named = [k for k in config.scene.overrides if text.startswith(f"{k} = ")]
+        key = ("scene.name" if text.startswith("scene = ")
+               else f"scene.overrides.{named[0]}" if named else "scene.overrides")
+        raise ConfigError(key, text) from None
+
+
+def _check_radiography(config: DatasetConfig, materials: list[str]) -> None:
+    shape = (1, len(materials), 4, 2)
+    ds = xr.Dataset({"partial_density": (("time", "material", "z", "r"), np.ones(shape))},
+                    coords={"time": [0.0], "material": materials, "z": [0.5, 1.5, 2.5, 3.5],
+                            "r": [0.5, 1.5]})
+    for preset in NOISE_PRESETS.values():
+        try:
+            radiography.radiograph(ds, config=config.radiography or None, noise=preset)
+        except (ValueError, TypeError, KeyError) as error:  # RadiographyInputError is one
+            raise ConfigError("radiography", " ".join(str(error).split())) from None
 
 
 def grid_centres(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
