@@ -27,8 +27,9 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
     os.environ.setdefault(_var, "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from datagen.check import DatasetError, check, merge  # noqa: E402
+from datagen.check import DatasetError, check, merge, repair, summary  # noqa: E402
 from datagen.config import ConfigError, load_config, read_yaml  # noqa: E402
+from datagen.store import PartBusyError  # noqa: E402
 
 
 def _overrides(pairs: list[str]) -> dict:
@@ -65,7 +66,33 @@ def _parser() -> argparse.ArgumentParser:
     merge_p.add_argument("--out", type=Path, default=None, help="destination (default: first)")
     check_p = sub.add_parser("check", help="verify checksums, schema and coverage")
     check_p.add_argument("out", type=Path)
+    repair_p = sub.add_parser("repair", help="drop what check rejects, so a rerun remakes it")
+    repair_p.add_argument("out", type=Path)
     return parser
+
+
+def _check(out: Path) -> int:
+    problems = check(out)
+    for problem in problems:
+        print(f"BAD {problem}")
+    if problems:
+        print(f"{len(problems)} problem(s); `generate.py repair {out}` and a rerun of the "
+              "run command remake bad shards")
+        return 1
+    print(f"ok: {summary(out)}")
+    return 0
+
+
+def _repair(out: Path) -> int:
+    done = repair(out)
+    for line in done:
+        print(line)
+    if any(line.startswith("dropped") for line in done):
+        print(f"now rerun the run command (each part) with --out {out} to remake the "
+              "dropped shards")
+    elif not done:
+        print("nothing to repair")
+    return 0
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -99,14 +126,13 @@ def main(argv: list[str] | None = None) -> int:
             path = merge(args.sources, args.out or args.sources[0])
             print(f"merged: {path}")
             return 0
-        problems = check(args.out)
-        for problem in problems:
-            print(f"BAD {problem}")
-        print("ok" if not problems else f"{len(problems)} problem(s)")
-        return 1 if problems else 0
+        return _check(args.out) if args.command == "check" else _repair(args.out)
     except DatasetError as error:
         print(error, file=sys.stderr)
         return 1
+    except PartBusyError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     except NotImplementedError as error:  # hydro's UnsupportedSceneError
         print(f"error: the solver cannot run this scene yet: {error}", file=sys.stderr)
         return 3

@@ -8,6 +8,7 @@ dataset and returns the problems, each naming its shard or sample.
 
 from __future__ import annotations
 
+import contextlib
 import shutil
 from collections import Counter
 from pathlib import Path
@@ -92,7 +93,76 @@ def check(dest: str | Path) -> list[str]:
     path = dest / "manifest.json"
     if not path.exists():
         return [f"{path}: missing (run `generate.py merge` first)"]
-    return _verify(dest, store.read_json(path))
+    manifest = store.read_json(path)
+    return _verify(dest, manifest) + _leftovers(dest) + _strays(dest, manifest)
+
+
+def summary(dest: str | Path) -> str:
+    """One line of what the merged dataset in `dest` holds: shards, samples, failures, bytes."""
+    manifest = store.read_json(Path(dest) / "manifest.json")
+    files = [r for r in manifest["shards"] if r["file"]]
+    size = sum(r["bytes"] for r in files)
+    return (f"{len(files)} shards, {manifest['n_stored']} samples stored, "
+            f"{manifest['n_failed']} failed, {size} bytes ({size / 1e9:.3g} GB)")
+
+
+def _leftovers(dest: Path) -> list[str]:
+    """Per-sample files in a merged dataset: every shard is recorded, so they are left over."""
+    return [f"{p.relative_to(dest)}: left behind after its shard was written "
+            "(`generate.py repair` deletes it)"
+            for p in sorted((dest / "samples").glob("*")) if p.is_file()]
+
+
+def _strays(dest: Path, manifest: dict[str, Any]) -> list[str]:
+    known = {r["file"] for r in manifest["shards"] if r["file"]}
+    return [f"{p.relative_to(dest)}: stray file in shards/ (not in the manifest)"
+            for p in sorted((dest / "shards").glob("*"))
+            if str(p.relative_to(dest)) not in known]
+
+
+def repair(dest: str | Path) -> list[str]:
+    """Make a rerun remake what `check` rejects; return what was done, one line each.
+
+    Every part's lock is taken (no part may be running). A shard whose file is missing,
+    corrupt or off the schema loses its file and its record in the part manifest, so the
+    rerun of that part simulates its samples again; per-sample files of recorded shards and
+    the temporaries (`*.partial`, `*.tmp`) in shards/ are deleted; the merged manifest goes
+    when a shard is dropped (the rerun, or `merge`, writes it again). Other files are left.
+    """
+    dest = Path(dest)
+    if not (dest / "config.json").exists():
+        raise DatasetError(f"{dest}: no config.json (not a dataset directory)")
+    with contextlib.ExitStack() as locks:
+        for lock in sorted((dest / "parts").glob("part-*-of-*.lock")):
+            part, of = (int(v) for v in lock.stem.removeprefix("part-").split("-of-"))
+            locks.enter_context(store.part_lock(dest, part, of))
+        return _repair_locked(dest)
+
+
+def _repair_locked(dest: Path) -> list[str]:
+    done, recorded = [], set()
+    for path in sorted((dest / "parts").glob("part-*-of-*.json")):
+        part = store.read_json(path)
+        for key, record in list(part["shards"].items()):
+            problems = _verify_shard(dest, record) if record["file"] else []
+            if problems:
+                (dest / record["file"]).unlink(missing_ok=True)
+                del part["shards"][key]
+                done.append(f"dropped {problems[0]}")
+            else:
+                recorded.update(record["sample_ids"] + [f["sample_id"] for f in record["failed"]])
+        store.write_json(path, part)
+    for p in sorted((dest / "samples").glob("sample-*")):
+        if p.is_file() and int(p.name.split(".")[0].removeprefix("sample-")) in recorded:
+            p.unlink()
+            done.append(f"deleted {p.relative_to(dest)} (its shard is recorded)")
+    for p in sorted((dest / "shards").glob("*")):
+        if p.name.endswith((".partial", ".tmp")):
+            p.unlink()
+            done.append(f"deleted {p.relative_to(dest)} (a temporary)")
+    if any(line.startswith("dropped") for line in done):
+        (dest / "manifest.json").unlink(missing_ok=True)
+    return done
 
 
 def _verify(dest: Path, manifest: dict[str, Any]) -> list[str]:

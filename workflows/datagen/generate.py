@@ -116,7 +116,14 @@ def generate(config: DatasetConfig, out: str | Path, *, workers: int | None = No
     start = time.perf_counter()
     check_config(config)
     prepare_out(config, out)
-    workers = workers or executors.available_cores()
+    with store.part_lock(out, part, of):
+        return _generate(config, out, part, of, workers or executors.available_cores(),
+                         scheduler, dask, runner, progress, start)
+
+
+def _generate(config: DatasetConfig, out: Path, part: int, of: int, workers: int,
+              scheduler: str | None, dask: bool, runner: Runner, progress: bool,
+              start: float) -> Report:
     run = _Run(config, out, part, of)
     todo = run.pending_tasks()
     fn = functools.partial(make_sample, config=config, runner=runner,
@@ -171,6 +178,8 @@ class _Run:
         self.shards = [k for k in range(config.n_shards) if k % of == part]
         self.remaining = {k: set(shard_ids(config, k)) for k in self.shards
                           if str(k) not in self.part["shards"]}
+        for k in self.part["shards"]:  # a crash may have come before their deletion
+            store.drop_samples(out, shard_ids(config, int(k)))
         store.remove_stale(out, {k: sorted(ids) for k, ids in self.remaining.items()},
                            self.part_path)
 

@@ -13,11 +13,13 @@ leaves either the old state or the new one, never a half-written file under a fi
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import io
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -79,6 +81,31 @@ def shard_file(out: Path, index: int) -> Path:
 
 def part_file(out: Path, part: int, of: int) -> Path:
     return out / "parts" / f"part-{part}-of-{of}.json"
+
+
+def lock_file(out: Path, part: int, of: int) -> Path:
+    return out / "parts" / f"part-{part}-of-{of}.lock"
+
+
+class PartBusyError(RuntimeError):
+    """Another process holds the lock of this part (or of a part `repair` must not disturb)."""
+
+
+@contextlib.contextmanager
+def part_lock(out: Path, part: int, of: int) -> Iterator[Path]:
+    """Hold `OUT/parts/part-<i>-of-<N>.lock` (an flock, released when the process ends).
+
+    Two runs of one part would share temporaries and delete each other's files; the second
+    is refused with `PartBusyError`.
+    """
+    path = lock_file(out, part, of)
+    with open(path, "a+b") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise PartBusyError(f"part {part} of {of} is already running in {out} (it holds "
+                                f"{path.relative_to(out)}); wait for it to end") from None
+        yield path
 
 
 def make_dirs(out: Path) -> None:
