@@ -96,11 +96,11 @@ def _repair(out: Path) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from datagen.generate import generate
-
     config = load_config(args.config, _overrides(args.set))
     if args.workers is not None and args.workers < 1:
         raise ConfigError("--workers", f"must be ≥ 1, got {args.workers}")
+    from datagen.generate import generate  # hydro and radiography: after the config's check
+
     report = generate(config, args.out, workers=args.workers, scheduler=args.scheduler,
                       dask=args.dask, part=args.shard, of=args.of,
                       progress=not args.no_progress)

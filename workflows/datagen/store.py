@@ -21,16 +21,16 @@ import json
 import os
 from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from r2pvae.data.schema import SPLITS, ShardLayout, ShardWriter
 from r2pvae.data.schema import Sample as ShardSample
-from r2pvae.data.schema import ShardLayout, ShardWriter
 from r2pvae.parameters import PARAMETER_NAMES
 
-from .sampling import split_name
-from .simulate import SampleResult, SampleTask
+if TYPE_CHECKING:  # simulate imports hydro and radiography; check and merge need neither
+    from .simulate import SampleResult, SampleTask
 
 PART_FORMAT = "datagen.part"
 MANIFEST_FORMAT = "datagen.manifest"
@@ -136,7 +136,7 @@ def remove_stale(out: Path, shards: dict[int, list[int]], part_path: Path) -> in
 
 def failure_record(task: SampleTask, velocity: str | None, error: str) -> dict[str, Any]:
     """What the manifest keeps of a failed sample: id, split, parameters, speed and error."""
-    return {"sample_id": task.sample_id, "split": split_name(task.split),
+    return {"sample_id": task.sample_id, "split": SPLITS[task.split],
             "parameters": task.named(), "velocity": velocity, "error": error}
 
 
@@ -171,7 +171,7 @@ def load_sample(out: Path, sample_id: int) -> ShardSample:
             group, *key = member.split(_SEP)
             target = {"density": density, "radiograph": radiograph, "noise": noise}[group]
             target[tuple(key)] = z[member]
-        return ShardSample(sample_id=int(z["_sample_id"]), split=split_name(int(z["_split"])),
+        return ShardSample(sample_id=int(z["_sample_id"]), split=SPLITS[int(z["_split"])],
                            parameters=z["_parameters"], density=density,
                            radiograph=radiograph, noise=noise)
 
