@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from collections.abc import Sequence
 
 from hydro.scene import SceneError, load_scene
@@ -31,7 +32,10 @@ def _cmd_show(args: argparse.Namespace) -> int:
 
 def _cmd_impedance(args: argparse.Namespace) -> int:
     from hydro.figures.impedance import impedance_table, plot_impedance_match
+    from hydro.output import check_writable
 
+    if args.output:
+        check_writable(args.output)
     scene = load_scene(args.scene, _overrides(args.set))
     flyer_region = scene.region(args.flyer_region)
     speed = abs(flyer_region.velocity_z) if args.speed is None else args.speed
@@ -51,10 +55,11 @@ def _cmd_impedance(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from hydro.output import write_netcdf
+    from hydro.output import check_writable, write_netcdf
     from hydro.run import run
     from hydro.solver import SolverError, UnsupportedSceneError
 
+    check_writable(args.output)
     scene = load_scene(args.scene, _overrides(args.set))
     try:
         ds = run(scene, progress=args.progress)
@@ -64,6 +69,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     write_netcdf(ds, args.output)
     print(f"wrote {args.output}: {ds.attrs['steps']} steps, {ds.attrs['wall_seconds']:.2f} s")
     return 0
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line, `hydro: warning: ...`, on stderr."""
+    print(f"hydro: warning: {message}", file=sys.stderr if file is None else file)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -107,6 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `hydro` command."""
     args = build_parser().parse_args(argv)
+    warnings.showwarning = _show_warning
     try:
         return args.func(args)
     except (SceneError, KeyError, ValueError) as error:

@@ -153,8 +153,32 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     os.close(fd)
     try:
         ds.to_netcdf(tmp, format="NETCDF4")
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it 0600
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+    return path
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def check_writable(path: str | Path) -> Path:
+    """`path` as a Path if a file can be written there; else `ValueError` naming it.
+
+    For a long run, before it starts: the folder must exist and be writable, and `path` must
+    not be a folder.
+    """
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    if path.is_dir():
+        raise ValueError(f"-o {path}: is a folder, not a file name")
+    if not folder.is_dir():
+        raise ValueError(f"-o {path}: folder {folder} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f"-o {path}: folder {folder} is not writable")
     return path

@@ -61,7 +61,12 @@ def load_scene(name_or_path: str | Path, overrides: Mapping[str, Any] | None = N
     except tomllib.TOMLDecodeError as error:
         raise SceneError("scene", str(name_or_path), f"is not valid TOML: {error}") from error
     document = apply_overrides(document, overrides)
-    return scene_from_document(document, default_name)
+    scene = scene_from_document(document, default_name)
+    if scene.name == "flyer_plate":
+        from hydro.scenes import flyer_plate
+
+        flyer_plate.warn_speed(scene)
+    return scene
 
 
 def _scene_source(name_or_path: str | Path) -> tuple[str, str]:

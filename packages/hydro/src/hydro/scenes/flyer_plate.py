@@ -9,10 +9,21 @@ The numbers live in `hydro/data/paper_reference.toml`; the geometry in `flyer_pl
 from __future__ import annotations
 
 import tomllib
+import warnings
 from collections.abc import Mapping, Sequence
 from functools import cache
 from importlib import resources
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hydro.scene import Scene
+
+#: Below this speed (cm/s) a flyer speed was most likely typed in km/s or m/s.
+MIN_SPEED = 1.0e3
+
+
+class FlyerSpeedWarning(UserWarning):
+    """The flyer-plate scene's flyer moves away from the target, or implausibly slowly."""
 
 #: Which table of the aluminium material each inferred parameter belongs to.
 PARAMETER_TABLE = {
@@ -100,3 +111,32 @@ def overrides(
             )
         result[f"materials.aluminum.{PARAMETER_TABLE[name]}.{name}"] = value
     return result
+
+
+def speed_problem(scene: Scene) -> str | None:
+    """Why the flyer's `velocity_z` looks wrong (moving away, or below 1e3 cm/s), or None.
+
+    The target is the region `sample`; the flyer approaches it when `velocity_z` points from
+    the flyer toward it. Scenes without both regions are not judged.
+    """
+    names = {region.name: region for region in scene.regions}
+    if "flyer" not in names or "sample" not in names:
+        return None
+    flyer, sample = names["flyer"], names["sample"]
+    toward = -1.0 if sum(flyer.z) > sum(sample.z) else 1.0
+    v = flyer.velocity_z
+    key = f"regions.flyer.velocity_z = {v:g}"
+    if v * toward <= 0.0:
+        return (f"{key} cm/s moves the flyer away from the target (region 'sample'); toward "
+                f"it is {'negative' if toward < 0 else 'positive'}, e.g. {toward * 5e5:g}")
+    if abs(v) < MIN_SPEED:
+        return (f"{key} cm/s: a speed below 1e3 cm/s (10 m/s); speeds are in cm/s "
+                "(5 km/s is 5e5), was it typed in km/s?")
+    return None
+
+
+def warn_speed(scene: Scene) -> None:
+    """Warn (`FlyerSpeedWarning`, naming the key) when `speed_problem` finds one."""
+    problem = speed_problem(scene)
+    if problem:
+        warnings.warn(problem, FlyerSpeedWarning, stacklevel=3)
