@@ -69,7 +69,10 @@ def _make(args: argparse.Namespace) -> None:
         overrides["pixel_average"] = False
     cfg = dataclasses.replace(cfg, **overrides)
     out = radiograph(read_netcdf(args.input), config=cfg, noise=args.noise, seed=args.seed)
-    write_netcdf(out, args.output)
+    path = write_netcdf(out, args.output)
+    nt, nz, nx = out["noisy"].shape
+    print(f"wrote {path}: {nt} frames of {nz} x {nx} detector pixels (clean, noisy, "
+          f"areal_density), noise {args.noise}, seed {args.seed}")
 
 
 def _figure(args: argparse.Namespace) -> None:
