@@ -15,12 +15,23 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import sys
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 CONFIG_DIR = Path(__file__).parent / "configs"
+
+
+class UsageError(Exception):
+    """Bad input, named in one line; `main` prints it and exits with status 2."""
+
+
+def _one_line(error: BaseException, limit: int = 200) -> str:
+    text = " ".join(str(error.args[0] if isinstance(error, KeyError) and error.args
+                        else error).split()) or type(error).__name__
+    return text if len(text) <= limit else text[:limit - 1] + "…"
 
 
 def shipped_configs() -> dict[str, Path]:
@@ -46,6 +57,39 @@ def resolve_config_args(argv: list[str]) -> list[str]:
     return out
 
 
+def check_config_files(argv: list[str]) -> None:
+    """Every ``--config`` file exists and is valid YAML, else `UsageError` naming it."""
+    import yaml
+
+    for i, arg in enumerate(argv):
+        if arg == "--config" and i + 1 < len(argv):
+            value = argv[i + 1]
+        elif arg.startswith("--config="):
+            value = arg.split("=", 1)[1]
+        else:
+            continue
+        path = Path(value)
+        if not path.is_file():
+            raise UsageError(f"--config {value}: no such file or shipped config (shipped: "
+                             f"{', '.join(shipped_configs())})")
+        try:
+            yaml.safe_load(path.read_text(encoding="utf-8"))
+        except yaml.YAMLError as error:
+            raise UsageError(f"{path}: not valid YAML: {_one_line(error)}") from None
+
+
+def _check_data_paths(config) -> None:
+    from r2pvae.data.dataset import resolve_paths
+
+    paths = config.get("data", {}).get("paths") if config.get("data") else None
+    if paths is None:
+        return
+    try:
+        resolve_paths(paths)
+    except FileNotFoundError as error:
+        raise UsageError(f"--data.{_one_line(error)}") from None
+
+
 def run_lightning(argv: list[str]) -> None:
     """LightningCLI over any LightningModule with the shard DataModule."""
     import pytorch_lightning as pl
@@ -53,7 +97,14 @@ def run_lightning(argv: list[str]) -> None:
 
     from r2pvae.data.datamodule import ShardDataModule
 
+    check_config_files(argv)
+
     class CLI(LightningCLI):
+        def parse_arguments(self, parser, args) -> None:
+            super().parse_arguments(parser, args)  # then the seed is set: check before it
+            subcommand = self.config.get("subcommand")
+            _check_data_paths(self.config.get(subcommand) if subcommand else self.config)
+
         def add_arguments_to_parser(self, parser) -> None:
             parser.link_arguments("data.input_shape", "model.init_args.input_shape",
                                   apply_on="instantiate")
@@ -68,8 +119,11 @@ def run_lightning(argv: list[str]) -> None:
                     trainer.loggers = [*trainer.loggers, TensorBoardLogger(root, name="tb")]
             return trainer
 
-    CLI(pl.LightningModule, ShardDataModule, subclass_mode_model=True,
-        seed_everything_default=0, args=argv, save_config_kwargs={"overwrite": True})
+    with warnings.catch_warnings():
+        # argv is sys.argv with shipped config names resolved: passing both is intended
+        warnings.filterwarnings("ignore", message="LightningCLI's args parameter")
+        CLI(pl.LightningModule, ShardDataModule, subclass_mode_model=True,
+            seed_everything_default=0, args=argv, save_config_kwargs={"overwrite": True})
 
 
 def _sample_parser() -> argparse.ArgumentParser:
@@ -85,15 +139,48 @@ def _sample_parser() -> argparse.ArgumentParser:
     return p
 
 
-def run_sample(argv: list[str]) -> dict[str, np.ndarray]:
-    """The ``sample`` subcommand; returns what it writes."""
+def load_posterior(path: str):
+    """The checkpoint's `Posterior`, or `UsageError` naming a file that is not one."""
     from r2pvae.inference import Posterior
+
+    if not Path(path).is_file():
+        raise UsageError(f"{path}: no such checkpoint file")
+    try:
+        return Posterior.from_checkpoint(path)
+    except Exception as error:  # torch.load and Lightning raise many kinds on a non-checkpoint
+        raise UsageError(f"{path}: not a σ-VAE checkpoint of r2pvae fit "
+                         f"({type(error).__name__}: {_one_line(error, 120)})") from None
+
+
+def read_user_inputs(paths: Sequence[str], post, split: str):
+    """`r2pvae.io.read_inputs` for the checkpoint, with unreadable files as `UsageError`."""
+    import h5py
+
     from r2pvae.io import read_inputs
 
-    args = _sample_parser().parse_args(argv)
-    post = Posterior.from_checkpoint(args.checkpoint)
-    x, truth = read_inputs(args.inputs, post.observable, post.data.get("times"), args.split,
+    for path in paths:
+        p = Path(path)
+        if not p.exists():
+            raise UsageError(f"{p}: no such file or folder")
+        if p.is_file() and p.suffix in (".nc", ".h5"):
+            try:
+                h5py.File(p, "r").close()
+            except OSError as error:
+                kind = "netCDF-4" if p.suffix == ".nc" else "HDF5 shard"
+                raise UsageError(f"{p}: not a readable {kind} file ({_one_line(error)})"
+                                 ) from None
+    try:
+        return read_inputs(paths, post.observable, post.data.get("times"), split,
                            post.data.get("velocities"))
+    except (OSError, KeyError, ValueError) as error:
+        raise UsageError(_one_line(error)) from None
+
+
+def run_sample(argv: list[str]) -> dict[str, np.ndarray]:
+    """The ``sample`` subcommand; returns what it writes."""
+    args = _sample_parser().parse_args(argv)
+    post = load_posterior(args.checkpoint)
+    x, truth = read_user_inputs(args.inputs, post, args.split)
     s = post.summarize(x, args.n, args.seed, args.levels)
     out = {"samples": s.samples, "mean": s.mean, "std": s.std,
            "parameter_names": np.array(s.parameter_names), "units": np.array(post.units)}
@@ -120,8 +207,6 @@ def _print_summary(s, units: Sequence[str], level: float) -> None:
 def run_evaluate(argv: list[str]) -> dict:
     """The ``evaluate`` subcommand; returns the metrics it writes."""
     from r2pvae.evaluate import evaluate
-    from r2pvae.inference import Posterior
-    from r2pvae.io import read_inputs
 
     p = argparse.ArgumentParser(prog="r2pvae evaluate", description="Metrics and figures of a "
                                 "σ-VAE checkpoint on one split of dataset shards.")
@@ -132,11 +217,13 @@ def run_evaluate(argv: list[str]) -> dict:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", default="evaluation")
     args = p.parse_args(argv)
-    post = Posterior.from_checkpoint(args.checkpoint)
-    x, truth = read_inputs(args.shards, post.observable, post.data.get("times"), args.split,
-                           post.data.get("velocities"))
+    post = load_posterior(args.checkpoint)
+    x, truth = read_user_inputs(args.shards, post, args.split)
     if truth is None:
-        raise ValueError("evaluate: needs .h5 shards (they hold the true parameters)")
+        raise UsageError("needs .h5 shards (they hold the true parameters)")
+    if len(truth) < 2:
+        raise UsageError(f"--split {args.split}: {len(truth)} case(s) in {' '.join(args.shards)}"
+                         "; Pearson r and coverage need at least 2")
     result = evaluate(post, x, truth, args.out, args.n, args.seed)
     for name in result["parameter_names"]:
         print(f"{name:>7s}  r = {result['pearson_r'][name]:.3f}  "
@@ -148,16 +235,21 @@ def run_evaluate(argv: list[str]) -> dict:
 def main(argv: list[str] | None = None) -> None:
     """Entry point of the ``r2pvae`` script."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    if argv and argv[0] == "sample":
-        run_sample(argv[1:])
-    elif argv and argv[0] == "evaluate":
-        run_evaluate(argv[1:])
-    elif argv and argv[0] == "configs":
-        print(f"configs in {CONFIG_DIR}:")
-        for name in shipped_configs():
-            print(f"  {name}")
-    else:
-        run_lightning(resolve_config_args(argv))
+    command = argv[0] if argv else ""
+    try:
+        if command == "sample":
+            run_sample(argv[1:])
+        elif command == "evaluate":
+            run_evaluate(argv[1:])
+        elif command == "configs":
+            print(f"configs in {CONFIG_DIR}:")
+            for name in shipped_configs():
+                print(f"  {name}")
+        else:
+            run_lightning(resolve_config_args(argv))
+    except UsageError as error:
+        print(f"r2pvae {command}: error: {error}".replace("  ", " "), file=sys.stderr)
+        raise SystemExit(2) from None
 
 
 if __name__ == "__main__":
