@@ -17,12 +17,12 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import numpy as np
 from tqdm import tqdm
 
 import radiography
 from hydro import load_scene, run
 from hydro.figures.impedance import impedance_table, plot_impedance_match
+from hydro.figures.snapshots import density_snapshots
 from hydro.output import write_netcdf
 from hydro.scenes import flyer_plate
 
@@ -84,26 +84,7 @@ def simulation_step(out: Path, nr: int, nz: int) -> tuple[Path, str]:
 
 
 def _snapshots(ds, path: Path, label: str) -> None:
-    n = ds.sizes["time"]
-    fig, axes = plt.subplots(1, n, figsize=(1.6 * n + 1, 6.5), sharey=True)
-    r, z = ds.r.values, ds.z.values
-    for i, ax in enumerate(np.atleast_1d(axes)):
-        rho = ds.density.values[i]
-        image = ax.pcolormesh(
-            np.concatenate([-r[::-1], r]),
-            z,
-            np.concatenate([rho[:, ::-1], rho], axis=1),
-            vmin=0.0,
-            vmax=10.0,
-            cmap="viridis",
-            shading="nearest",
-        )
-        ax.set_title(f"{ds.time.values[i] * 1e6:.0f} µs")
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (cm)")
-    np.atleast_1d(axes)[0].set_ylabel("z (cm)")
-    fig.colorbar(image, ax=axes, label="density (g/cm³)", shrink=0.8)
-    fig.suptitle(f"flyer plate, 5 km/s ({label})")
+    fig = density_snapshots(ds, f"flyer plate, 5 km/s ({label})")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

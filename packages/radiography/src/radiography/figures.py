@@ -51,12 +51,15 @@ def plot_radiograph(
     col = int(np.argmin(np.abs(frame["x"].values - x)))
     x_col = float(frame["x"].values[col])
     panels = [
-        ("clean", "radiograph (I0)", frame["clean"]),
-        ("noisy", "radiograph (I0)", frame["noisy"]),
+        ("clean", "C I0 T (units of I0)", frame["clean"]),
+        ("noisy", "blurred C I0 T + scatter + background\n+ noise (units of I0)", frame["noisy"]),
     ]
     if density is not None:
         name = "density" if material is None else f"{material} density"
         panels.insert(0, ("density", f"{name} (g/cm³)", _mirrored_density(density, time, material)))
+    titles = {"density": "density (mirrored about the axis)", "clean": "clean: C I0 T",
+              "noisy": "noisy (background and blur included)"}
+    xlabels = {"density": "r (cm), mirrored at the axis"}
     fig, axes = plt.subplots(
         2,
         len(panels),
@@ -75,11 +78,13 @@ def plot_radiograph(
             cmap="viridis",
         )
         top.axvline(x_col, color="w", lw=0.8, ls="--")
-        top.set(title=gid, xlabel="x (cm)", ylabel="z (cm)")
+        top.set(title=titles[gid], xlabel=xlabels.get(gid, "detector x (cm)"), ylabel="z (cm)")
         fig.colorbar(im, ax=top, shrink=0.8, label=label)
         line = field.sel(x=x_col, method="nearest")
         bottom.plot(zs, line.values, lw=1.0, color="k", gid=gid)
+        where = "r" if gid == "density" else "x"
         bottom.set(
-            xlabel="z (cm)", ylabel=label, title=f"line-out at x = {float(line['x']):.3f} cm"
+            xlabel="z (cm)", ylabel=label.split("\n")[0] if gid != "noisy" else "units of I0",
+            title=f"line-out at {where} = {float(line['x']):.3f} cm",
         )
     return fig

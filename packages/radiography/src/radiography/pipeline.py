@@ -106,7 +106,10 @@ def radiograph(
         matrix = abel.chord_matrix_pixel(r_edges, x_edges)
     else:
         matrix = abel.chord_matrix_point(r_edges, x)
-    areal = abel.project(rho.values.astype(np.float64), matrix)
+    # Chord lengths are differences of square roots: entries that are 0 in exact arithmetic
+    # come out as ±1e-8 cm, and dense outer cells then give areal densities of −1e-6 g/cm²
+    # where no mass lies on the chord. Areal density is ≥ 0: clip that round-off.
+    areal = np.maximum(abel.project(rho.values.astype(np.float64), matrix), 0.0)
     s = attenuation.transmission(areal, xi, material_axis=1)
     scale = cfg.gain * cfg.source_intensity
 
@@ -136,7 +139,8 @@ def _dataset(rho, x, areal, clean, noisy, xi, drawn_frames, cfg, preset, seed, s
         "areal_density": (
             ("time", "material", "z", "x"),
             areal,
-            {"units": "g/cm^2", "long_name": "areal density per material (forward Abel)"},
+            {"units": "g/cm^2", "long_name": "areal density per material (forward Abel, round-off "
+                                 "below 0 clipped)"},
         ),
         "clean": (
             ("time", "z", "x"),
@@ -146,7 +150,8 @@ def _dataset(rho, x, areal, clean, noisy, xi, drawn_frames, cfg, preset, seed, s
         "noisy": (
             ("time", "z", "x"),
             noisy,
-            {**image_attrs, "long_name": "noisy transmission radiograph T"},
+            {**image_attrs, "long_name": "noisy radiograph: blurred C I0 T + scatter + "
+                                         "background + gamma and photon noise"},
         ),
         "mass_attenuation": (
             ("material",),
