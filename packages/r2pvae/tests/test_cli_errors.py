@@ -19,6 +19,7 @@ from r2pvae.data.synthetic import make_layout, write_synthetic
 
 FIT = """seed_everything: 3
 trainer:
+  default_root_dir: {out}
   max_steps: 2
   enable_progress_bar: false
   enable_model_summary: false
