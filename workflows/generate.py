@@ -6,12 +6,15 @@
     python workflows/generate.py run paper --out /scratch/al --shard 3 --of 8   # SLURM array
     python workflows/generate.py merge /scratch/al                   # after all shards
     python workflows/generate.py check /scratch/al
+    python workflows/generate.py repair /scratch/al   # then rerun: remakes what check rejects
 
 `CONFIG` is `demo`, `paper` or a .yaml/.toml file; `-s key=value` overrides a dotted key (the
-value read as YAML: `-s n_samples=20 -s scene.velocities=[high]`). Rerunning the same command
-resumes. Exit status: 0 done (failed samples are listed, and counted in the manifest), 1 a
-check or merge found problems, 2 bad input, 3 the solver cannot run the scene yet.
-See workflows/README.md.
+value read as YAML, numbers as written: `-s n_samples=20 -s scene.velocities=[high]
+-s sampling.box.ce=[5.1e5,5.2e5]`). The whole config is checked before the out directory is
+touched. Rerunning the same command resumes; a second run of the same part is refused.
+Exit status: 0 done (failed samples are listed, and counted in the manifest), 1 a check or
+merge found problems, 2 bad input (or the part is already running), 3 the solver cannot run
+the scene yet. See workflows/README.md.
 """
 
 from __future__ import annotations
