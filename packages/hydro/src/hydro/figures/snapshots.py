@@ -37,8 +37,8 @@ def density_snapshots(ds: xr.Dataset, title: str, field: str = "density") -> Fig
                               vmin=0.0, vmax=vmax, cmap="viridis", shading="nearest")
         ax.set_title(f"{ds['time'].values[i] * 1e6:.0f} µs")
         ax.set_aspect("equal")
-        ax.set_xlabel("r (cm), mirrored")
+        ax.set_xlabel("r (cm)")
     axes[0][0].set_ylabel("z (cm)")
     fig.colorbar(image, ax=axes[0], label=f"{field} (g/cm³)", shrink=0.8)
-    fig.suptitle(title)
+    fig.suptitle(f"{title}\n{field}, r mirrored about the axis")
     return fig
