@@ -6,12 +6,15 @@
     python workflows/generate.py run paper --out /scratch/al --shard 3 --of 8   # SLURM array
     python workflows/generate.py merge /scratch/al                   # after all shards
     python workflows/generate.py check /scratch/al
+    python workflows/generate.py repair /scratch/al   # then rerun: remakes what check rejects
 
 `CONFIG` is `demo`, `paper` or a .yaml/.toml file; `-s key=value` overrides a dotted key (the
-value read as YAML: `-s n_samples=20 -s scene.velocities=[high]`). Rerunning the same command
-resumes. Exit status: 0 done (failed samples are listed, and counted in the manifest), 1 a
-check or merge found problems, 2 bad input, 3 the solver cannot run the scene yet.
-See workflows/README.md.
+value read as YAML, numbers as written: `-s n_samples=20 -s scene.velocities=[high]
+-s sampling.box.ce=[5.1e5,5.2e5]`). The whole config is checked before the out directory is
+touched. Rerunning the same command resumes; a second run of the same part is refused.
+Exit status: 0 done (failed samples are listed, and counted in the manifest), 1 a check or
+merge found problems, 2 bad input (or the part is already running), 3 the solver cannot run
+the scene yet. See workflows/README.md.
 """
 
 from __future__ import annotations
@@ -27,19 +30,21 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
     os.environ.setdefault(_var, "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from datagen.check import DatasetError, check, merge  # noqa: E402
-from datagen.config import ConfigError, load_config  # noqa: E402
+from datagen.check import DatasetError, check, merge, repair, summary  # noqa: E402
+from datagen.config import ConfigError, load_config, read_yaml  # noqa: E402
+from datagen.store import PartBusyError  # noqa: E402
 
 
 def _overrides(pairs: list[str]) -> dict:
-    import yaml
-
     result = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
         if not sep or not key:
             raise ConfigError(pair, "override must be KEY=VALUE")
-        result[key] = yaml.safe_load(value)
+        try:
+            result[key] = read_yaml(value)
+        except ValueError as error:
+            raise ConfigError(key, f"value {value!r} is not valid YAML: {error}") from None
     return result
 
 
@@ -64,15 +69,41 @@ def _parser() -> argparse.ArgumentParser:
     merge_p.add_argument("--out", type=Path, default=None, help="destination (default: first)")
     check_p = sub.add_parser("check", help="verify checksums, schema and coverage")
     check_p.add_argument("out", type=Path)
+    repair_p = sub.add_parser("repair", help="drop what check rejects, so a rerun remakes it")
+    repair_p.add_argument("out", type=Path)
     return parser
 
 
-def _run(args: argparse.Namespace) -> int:
-    from datagen.generate import generate
+def _check(out: Path) -> int:
+    problems = check(out)
+    for problem in problems:
+        print(f"BAD {problem}")
+    if problems:
+        print(f"{len(problems)} problem(s); `generate.py repair {out}` and a rerun of the "
+              "run command remake bad shards")
+        return 1
+    print(f"ok: {summary(out)}")
+    return 0
 
+
+def _repair(out: Path) -> int:
+    done = repair(out)
+    for line in done:
+        print(line)
+    if any(line.startswith("dropped") for line in done):
+        print(f"now rerun the run command (each part) with --out {out} to remake the "
+              "dropped shards")
+    elif not done:
+        print("nothing to repair")
+    return 0
+
+
+def _run(args: argparse.Namespace) -> int:
     config = load_config(args.config, _overrides(args.set))
     if args.workers is not None and args.workers < 1:
         raise ConfigError("--workers", f"must be ≥ 1, got {args.workers}")
+    from datagen.generate import generate  # hydro and radiography: after the config's check
+
     report = generate(config, args.out, workers=args.workers, scheduler=args.scheduler,
                       dask=args.dask, part=args.shard, of=args.of,
                       progress=not args.no_progress)
@@ -98,14 +129,13 @@ def main(argv: list[str] | None = None) -> int:
             path = merge(args.sources, args.out or args.sources[0])
             print(f"merged: {path}")
             return 0
-        problems = check(args.out)
-        for problem in problems:
-            print(f"BAD {problem}")
-        print("ok" if not problems else f"{len(problems)} problem(s)")
-        return 1 if problems else 0
+        return _check(args.out) if args.command == "check" else _repair(args.out)
     except DatasetError as error:
         print(error, file=sys.stderr)
         return 1
+    except PartBusyError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     except NotImplementedError as error:  # hydro's UnsupportedSceneError
         print(f"error: the solver cannot run this scene yet: {error}", file=sys.stderr)
         return 3

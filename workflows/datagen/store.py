@@ -13,22 +13,24 @@ leaves either the old state or the new one, never a half-written file under a fi
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import io
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from r2pvae.data.schema import SPLITS, ShardLayout, ShardWriter
 from r2pvae.data.schema import Sample as ShardSample
-from r2pvae.data.schema import ShardLayout, ShardWriter
 from r2pvae.parameters import PARAMETER_NAMES
 
-from .sampling import split_name
-from .simulate import SampleResult, SampleTask
+if TYPE_CHECKING:  # simulate imports hydro and radiography; check and merge need neither
+    from .simulate import SampleResult, SampleTask
 
 PART_FORMAT = "datagen.part"
 MANIFEST_FORMAT = "datagen.manifest"
@@ -81,6 +83,31 @@ def part_file(out: Path, part: int, of: int) -> Path:
     return out / "parts" / f"part-{part}-of-{of}.json"
 
 
+def lock_file(out: Path, part: int, of: int) -> Path:
+    return out / "parts" / f"part-{part}-of-{of}.lock"
+
+
+class PartBusyError(RuntimeError):
+    """Another process holds the lock of this part (or of a part `repair` must not disturb)."""
+
+
+@contextlib.contextmanager
+def part_lock(out: Path, part: int, of: int) -> Iterator[Path]:
+    """Hold `OUT/parts/part-<i>-of-<N>.lock` (an flock, released when the process ends).
+
+    Two runs of one part would share temporaries and delete each other's files; the second
+    is refused with `PartBusyError`.
+    """
+    path = lock_file(out, part, of)
+    with open(path, "a+b") as handle:
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise PartBusyError(f"part {part} of {of} is already running in {out} (it holds "
+                                f"{path.relative_to(out)}); wait for it to end") from None
+        yield path
+
+
 def make_dirs(out: Path) -> None:
     for sub in ("samples", "shards", "parts"):
         (out / sub).mkdir(parents=True, exist_ok=True)
@@ -109,7 +136,7 @@ def remove_stale(out: Path, shards: dict[int, list[int]], part_path: Path) -> in
 
 def failure_record(task: SampleTask, velocity: str | None, error: str) -> dict[str, Any]:
     """What the manifest keeps of a failed sample: id, split, parameters, speed and error."""
-    return {"sample_id": task.sample_id, "split": split_name(task.split),
+    return {"sample_id": task.sample_id, "split": SPLITS[task.split],
             "parameters": task.named(), "velocity": velocity, "error": error}
 
 
@@ -144,7 +171,7 @@ def load_sample(out: Path, sample_id: int) -> ShardSample:
             group, *key = member.split(_SEP)
             target = {"density": density, "radiograph": radiograph, "noise": noise}[group]
             target[tuple(key)] = z[member]
-        return ShardSample(sample_id=int(z["_sample_id"]), split=split_name(int(z["_split"])),
+        return ShardSample(sample_id=int(z["_sample_id"]), split=SPLITS[int(z["_split"])],
                            parameters=z["_parameters"], density=density,
                            radiograph=radiograph, noise=noise)
 
