@@ -1,7 +1,7 @@
 """Benchmark of the study pipeline: each stage's cost per sample, and the paper's projection.
 
 Runs a small study at the `study` scale's grid (16 × 122, three speeds, the time series;
-80 samples, the D2P high + low and R2P noisy experiments for 3 epochs) through `study.py`, or
+160 samples, the D2P high + low and R2P noisy experiments for 5 epochs) through `study.py`, or
 reads a finished study (`--study OUT`), and prints one markdown section (BENCHMARKS.md via
 workflows/bench.py):
 
@@ -29,10 +29,10 @@ import time
 from pathlib import Path
 
 WORKFLOWS = Path(__file__).resolve().parent
-SMALL = ["-s", "dataset.set.n_samples=80", "-s", "dataset.set.shard_size=40",
+SMALL = ["-s", "dataset.set.n_samples=160", "-s", "dataset.set.shard_size=80",
          "-s", "dataset.set.name=bench-study",
          "-s", "train.experiments=[d2p_high_low, r2p_noisy]",
-         "-s", "train.set.trainer.max_epochs=3",
+         "-s", "train.set.trainer.max_epochs=5",
          "-s", "train.set.trainer.enable_progress_bar=false",
          "-s", "evaluate.n_posterior=200"]
 #: the paper's GPU training (8 RTX 2080 Ti, 2,000 epochs with early stopping): 6–12 h per σ-VAE
@@ -78,11 +78,14 @@ def main() -> None:
           f"{gen['cpu_s_per_sample']:.2f} |")
     print(f"| generate | stage wall time | {gen['wall_s']:.0f} s |")
     for name, info in train["experiments"].items():
-        print(f"| train {name} | samples/s ({info['epochs']} epochs × {info['n_train']}, "
-              f"start-up included) | {info['train_samples_per_s']} |")
+        rate = info["train_samples_per_s"]
+        print(f"| train {name} | samples/s in the training epochs ({info['epochs']} × "
+              f"{info['n_train']}); over the whole fit | {rate['training_loop']}; "
+              f"{rate['whole_fit']} |")
     for name, m in evals.items():
-        print(f"| evaluate {name} | ms per test case ({m['n_samples']} posterior samples, "
-              f"depth {m['n_blocks']}) | {m['ms_per_case']:.1f} |")
+        print(f"| evaluate {name} | ms per test case ({m['n_cases']} cases, {m['n_samples']} "
+              f"posterior samples, depth {m['n_blocks']}, figures included) | "
+              f"{m['ms_per_case']:.1f} |")
     cores, nodes, n = 32, 8, 10_000
     gen_h = n * args.paper_cpu_s / (cores * nodes) / 3600
     lo, hi = PAPER_VAE_GPU_HOURS

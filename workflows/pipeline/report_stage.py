@@ -104,8 +104,10 @@ def _cost_lines(out: Path, metrics: dict[str, dict[str, Any]]) -> list[str]:
                      f"{gen.get('n_failed')} failed")
     train = manifest.read(out, "train") or {}
     for name, info in train.get("experiments", {}).items():
-        lines.append(f"- training {name}: {info.get('epochs')} epochs in "
-                     f"{info['wall_s']:.0f} s, {info.get('train_samples_per_s')} samples/s")
+        rate = info.get("train_samples_per_s") or {}
+        lines.append(f"- training {name}: {info.get('epochs')} epochs in {info['wall_s']:.0f} s; "
+                     f"{rate.get('training_loop')} samples/s in the training epochs, "
+                     f"{rate.get('whole_fit')} over the whole fit")
     for name, m in metrics.items():
         lines.append(f"- evaluation {name}: {m['ms_per_case']:.1f} ms per test case "
                      f"({m['n_samples']} posterior samples), encoder depth {m['n_blocks']} on "

@@ -9,6 +9,7 @@ first unfinished experiment.
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -37,7 +38,8 @@ def fit_command(config: StudyConfig, out: Path, experiment: str) -> list[str]:
            "--trainer.default_root_dir", str(run_dir),
            "--trainer.logger.init_args.save_dir", str(run_dir),
            "--trainer.logger.init_args.name", "logs",
-           "--trainer.logger.init_args.version", "run"]
+           "--trainer.logger.init_args.version", "run",
+           "--trainer.callbacks+=r2pvae.callbacks.ThroughputLog"]
     for key, value in config.train.set.items():
         cmd += [f"--{key}", _flag(value)]
     return cmd
@@ -104,7 +106,11 @@ def _epochs(run_dir: Path) -> int:
     return max(epochs) + 1 if epochs else 0
 
 
-def _samples_per_s(run_dir: Path, n_train: int, wall: float) -> float | None:
-    """Training samples per second of the whole fit (start-up, loading, validation included)."""
+def _samples_per_s(run_dir: Path, n_train: int, wall: float) -> dict[str, float | None]:
+    """Training samples per second: of the training epochs alone (`ThroughputLog`), and of
+    the whole fit (process start-up, data loading, validation included)."""
     epochs = _epochs(run_dir)
-    return round(n_train * epochs / wall, 1) if epochs and wall > 0 else None
+    path = run_dir / "logs" / "run" / "throughput.json"
+    loop = json.loads(path.read_text())["samples_per_s"] if path.is_file() else None
+    whole = round(n_train * epochs / wall, 1) if epochs and wall > 0 else None
+    return {"training_loop": loop, "whole_fit": whole}
