@@ -40,5 +40,8 @@ report:
     - "1,000 vectors (750 for training) and 60 epochs instead of 10,000 and up to 2,000"
     - "the encoder is two blocks deep on 8 × 61 inputs (the depth rule of
       r2pvae.models.blocks.auto_depth; five at 64 × 488)"
-    - "our own open hydrocode, not CTH; the simulator's continuity floor is not yet below the
-      reconstruction errors (see packages/hydro/docs/solver.md)"
+    - "noisy radiographs: at 8 × 61 the in-population noise model's per-image background and
+      gain move −ln T by ~0.2 (standard deviation over pixels and samples) while the clean
+      −ln T differs between samples by ~0.005; the smoke run's R2P on noisy input learns
+      little in 60 epochs (measured on the demo's own shards)"
+    - "our own open hydrocode, not CTH"
