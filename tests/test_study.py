@@ -108,10 +108,14 @@ def test_paper_plan_resolves_and_builds_every_stage(tmp_path):
     assert len(plan["train"]) == 8
     for command in plan["train"]:
         assert command[3:6] == ["fit", "--config", command[5]]
-        flags = dict(zip(command[6::2], command[7::2], strict=False))
+        flags, rest = {}, command[6:]
+        while rest:  # "--key value" pairs, or "--key=value" in one argument
+            key, _, value = rest[0].partition("=")
+            flags[key], rest = (value, rest[1:]) if value else (rest[1], rest[2:])
         assert flags["--trainer.devices"] == "8" and flags["--trainer.strategy"] == "ddp"
         assert flags["--data.paths"] == str(tmp_path / "generate" / "data" / "shards")
         assert "--trainer.max_epochs" not in flags  # the shipped 2,000 epochs
+        assert flags["--trainer.callbacks+"] == "r2pvae.callbacks.ThroughputLog"
 
 
 def test_paper_run_stops_with_the_slurm_script(tmp_path):
