@@ -100,3 +100,36 @@ def overrides(
             )
         result[f"materials.aluminum.{PARAMETER_TABLE[name]}.{name}"] = value
     return result
+
+
+def planar_column(nz: int = 122, velocity: str | float = "high",
+                  aluminum: Mapping[str, float] | None = None, porosity: bool = False,
+                  strength: bool = False, tension: bool = False) -> dict[str, Any]:
+    """The flyer-plate scene cut to one planar column along the axis, as a scene document.
+
+    One cell across (r in [0, 0.1] cm, reflecting sides), `nz` cells along z; no case wall; the
+    flyer, the void gap, the sample and the case bottom as in the scene. By default without
+    the steel's strength, the aluminium's porosity and any tension cutoff (the multi-material
+    core only: the void gap closing at impact); `porosity`, `strength`, `tension` keep them.
+    `velocity`, `aluminum` as in `overrides`. Build the scene with
+    `hydro.scene.scene_from_document(planar_column(...))`.
+    """
+    from hydro.scene.overrides import apply_overrides
+    from hydro.scenes import builtin_scene_text
+
+    document = tomllib.loads(builtin_scene_text("flyer_plate"))
+    document = apply_overrides(document, overrides(velocity, aluminum))
+    document["name"] = "flyer_plate_column"
+    document["grid"].update(nr=1, nz=nz, r=[0.0, 0.1], geometry="planar")
+    document["regions"] = [dict(region, r=[0.0, 1.0]) for region in document["regions"]
+                           if region["name"] != "case_wall"]
+    document["boundaries"].update(r_min="reflect", r_max="reflect")
+    document.pop("gauges", None)
+    steel, aluminium = document["materials"]["steel"], document["materials"]["aluminum"]
+    if not strength:
+        steel.pop("strength", None)
+    if not porosity:
+        aluminium.pop("porosity", None)
+    if not tension:
+        steel["tension_limit"] = aluminium["tension_limit"] = "none"
+    return document

@@ -14,6 +14,14 @@ fluxes are normalised to the face's volume flux, `mixed_remap`).
 
 A phase with zero gradient in a mixed cell (no neighbour tells where it is) gets a = b = 0 and
 is fluxed in proportion to its fraction (SLIC-like uniform mixing); so are pure and empty cells.
+
+Every rule here is continuous in the fractions (issue 18): a gradient |∇f|₁ below `GRAD_FULL`
+(round-off, or a trace in the neighbours) blends the PLIC share with the uniform one in
+proportion to |∇f|₁ / `GRAD_FULL` — the blend weight is stored as |a| + |b| ≤ 1 — instead of
+switching from "no normal" to a full-strength normal of arbitrary direction at |∇f| = 0; the
+snap of a nearly grid-aligned normal is a dead zone (|a| ≤ `NORMAL_EPS` → 0, shifted above it)
+instead of a jump by `NORMAL_EPS`; and the slab area is computed in factored form, without the
+cancellation α² − (α − a)² that made it noisy for a small normal component.
 """
 
 import math
@@ -21,8 +29,12 @@ import math
 from numba import njit
 
 #: A normal component below this (of |a| + |b| = 1) is set to zero: the interface is then
-#: exactly aligned with the grid and the slab areas use the exact linear branch.
+#: exactly aligned with the grid and the slab areas use the exact linear branch. Above it the
+#: component is shifted down by it (`_dead_zone`), so the normal is continuous in the gradient.
 NORMAL_EPS = 1.0e-9
+#: Youngs gradient |∇f|₁ (index units; a sharp 0→1 interface gives 8) from which a phase's
+#: PLIC line counts fully; below it the share blends linearly toward the uniform one (f).
+GRAD_FULL = 1.0e-6
 #: Fractions within this of 0 or 1 count as empty or full in the reconstruction.
 FRAC_EPS = 1.0e-12
 #: `classify` codes besides a material index: a cell of void only, a mixed cell.
@@ -32,7 +44,11 @@ MIXED = -2
 
 @njit(cache=True, error_model="numpy")
 def _corner_area(alpha, a, b, c1, c2):
-    """Area of {a u + b v ≤ alpha} in [0, c1] × [0, c2] for a, b ≥ 0 (not both zero)."""
+    """Area of {a u + b v ≤ alpha} in [0, c1] × [0, c2] for a, b ≥ 0 (not both zero).
+
+    Factored so that a small a (or b) loses no digits: where the line leaves through the far
+    side u = c1, α² − (α − a c1)² = a c1 (2α − a c1), so the area is c1 (2α − a c1)/(2b) less
+    the corner beyond v = c2; the plain α²/(2ab) only for the corner triangle."""
     if alpha <= 0.0:
         return 0.0
     if alpha >= a * c1 + b * c2:
@@ -41,14 +57,17 @@ def _corner_area(alpha, a, b, c1, c2):
         return c1 * min(alpha / b, c2)
     if b == 0.0:
         return c2 * min(alpha / a, c1)
-    t = alpha * alpha
     ea = alpha - a * c1
     eb = alpha - b * c2
     if ea > 0.0:
-        t -= ea * ea
-    if eb > 0.0:
-        t -= eb * eb
-    return min(max(t / (2.0 * a * b), 0.0), c1 * c2)
+        t = c1 * (2.0 * alpha - a * c1) / (2.0 * b)
+        if eb > 0.0:
+            t -= eb * eb / (2.0 * a * b)
+    elif eb > 0.0:
+        t = c2 * (2.0 * alpha - b * c2) / (2.0 * a)
+    else:
+        t = alpha * alpha / (2.0 * a * b)
+    return min(max(t, 0.0), c1 * c2)
 
 
 @njit(cache=True, error_model="numpy")
@@ -88,6 +107,12 @@ def _youngs(f, k, j):
     return gx, gy
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _dead_zone(x):
+    """x (|x| ≤ 1) with |x| ≤ `NORMAL_EPS` mapped to 0 and the rest shifted continuously."""
+    return math.copysign(max(abs(x) - NORMAL_EPS, 0.0) / (1.0 - NORMAL_EPS), x)
+
+
 @njit(cache=True, error_model="numpy")
 def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
     """Interface line (a, b, d) of every phase in the mixed cells (`owner` = `MIXED`, from
@@ -95,8 +120,9 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
     are never read).
 
     `frac` (nphase, ncz, ncr) volume fractions; a phase that is absent, full or without a
-    gradient in a mixed cell gets a = b = 0 (d unused). The ghost ring next to the interior is
-    included: boundary faces take their donor there.
+    gradient in a mixed cell gets a = b = 0 (d unused). (a, b) is the unit normal scaled by the
+    blend weight min(|∇f|₁/`GRAD_FULL`, 1) (module doc); d is the unit normal's line constant.
+    The ghost ring next to the interior is included: boundary faces take their donor there.
     """
     ncz, ncr = frac.shape[1], frac.shape[2]
     for k in range(1, ncz - 1):
@@ -113,12 +139,13 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
                     gx, gy = _youngs(f, k, j)
                     norm = abs(gx) + abs(gy)
                     if norm > 0.0:
-                        a, b = -gx / norm, -gy / norm
-                        if abs(a) < NORMAL_EPS:
-                            a, b = 0.0, math.copysign(1.0, b)
-                        elif abs(b) < NORMAL_EPS:
-                            a, b = math.copysign(1.0, a), 0.0
+                        a = _dead_zone(-gx / norm)
+                        b = _dead_zone(-gy / norm)
+                        unit = abs(a) + abs(b)
+                        a, b = a / unit, b / unit
                         d = line_constant(a, b, fc)
+                        weight = min(norm / GRAD_FULL, 1.0)  # blend toward uniform (doc)
+                        a, b = weight * a, weight * b
                 line_a[p, k, j] = a
                 line_b[p, k, j] = b
                 line_d[p, k, j] = d
@@ -128,16 +155,19 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
 def slab_fraction(f, a, b, d, x0, x1, y0, y1):
     """Share of the slab [x0, x1] × [y0, y1] of the unit square that the phase fills.
 
-    Pure and empty cells give 1 and 0; a phase without a normal (a = b = 0) gives f.
+    Pure and empty cells give 1 and 0; a phase without a normal (a = b = 0) gives f; a normal
+    of weight w = |a| + |b| < 1 gives w × the PLIC share + (1 − w) f (`reconstruct`).
     """
     if f <= FRAC_EPS:
         return 0.0
     if f >= 1.0 - FRAC_EPS:
         return 1.0
-    if a == 0.0 and b == 0.0:
+    weight = abs(a) + abs(b)
+    if weight == 0.0:
         return f
     size = (x1 - x0) * (y1 - y0)
-    return area_below(a, b, d, x0, x1, y0, y1) / size
+    share = area_below(a / weight, b / weight, d, x0, x1, y0, y1) / size
+    return weight * share + (1.0 - weight) * f
 
 
 @njit(cache=True, error_model="numpy")

@@ -1,0 +1,130 @@
+"""Continuity check of the map parameter → density field (issue 18).
+
+Inference treats a run as a function of the material parameters. `sensitivity(scene,
+parameter)` runs the scene once as given and once per relative step h with the parameter
+multiplied by 1 + h, and reports, per output time, the RMS and the largest change of one
+material's partial density f_m ρ_m (g/cm³) over the grid, and the ratio of the responses of
+successive steps. For a continuous, piecewise-smooth map the response is linear in h, so
+steps a factor 1000 apart give ratios near 1000; a decision in the step that flips (a
+threshold, a clip, an iteration exit) shows as a response that does not shrink with h, i.e.
+a ratio far below it.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from hydro.scene import Scene, load_scene, scene_from_document
+from hydro.scene.overrides import apply_overrides
+
+#: Where the short names of a material's parameters live (the flyer plate's nine and cv).
+PARAMETER_TABLE = {
+    "rho0": "eos", "cs": "eos", "s": "eos", "gamma0": "eos", "cv": "eos",
+    "rho_p": "porosity", "pe": "porosity", "ps": "porosity", "n": "porosity", "ce": "porosity",
+}
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Responses of one material's partial density to relative parameter steps.
+
+    `rms[i, t]`, `max[i, t]` (g/cm³): RMS and largest |Δ(f ρ)| over the cells for step
+    `rel_steps[i]` at output time `times[t]` (s); `ratio[i, t]` = rms[i + 1, t] / rms[i, t]
+    (the response of the next larger step over this one's; NaN where this one is zero);
+    `cells[i, t]`: how many cells changed by more than `cell_threshold`."""
+
+    parameter: str
+    key: str
+    value: float
+    rel_steps: tuple[float, ...]
+    times: tuple[float, ...]
+    rms: np.ndarray
+    max: np.ndarray
+    ratio: np.ndarray
+    cells: np.ndarray
+    cell_threshold: float
+
+    def table(self) -> str:
+        """A markdown table: one row per (time, step)."""
+        lines = ["| t (µs) | rel. step | RMS Δρ (g/cm³) | max Δρ | cells > "
+                 f"{self.cell_threshold:g} | ratio to next step |", "|---|---|---|---|---|---|"]
+        for t, time in enumerate(self.times):
+            for i, h in enumerate(self.rel_steps):
+                ratio = f"{self.ratio[i, t]:.4g}" if i < len(self.rel_steps) - 1 else ""
+                lines.append(f"| {time * 1e6:g} | {h:g} | {self.rms[i, t]:.3g} | "
+                             f"{self.max[i, t]:.3g} | {int(self.cells[i, t])} | {ratio} |")
+        return "\n".join(lines)
+
+
+def parameter_key(scene: Scene, parameter: str, material: str = "aluminum") -> str:
+    """The dotted scene key of `parameter`: a short name (`gamma0`, `ps`, …) of `material`'s
+    EoS or porosity table, or a dotted key (`materials.steel.eos.cs`) as it is."""
+    if "." in parameter:
+        return parameter
+    if parameter not in PARAMETER_TABLE:
+        raise ValueError(f"parameter {parameter!r}: a dotted scene key or one of "
+                         f"{', '.join(PARAMETER_TABLE)}")
+    return f"materials.{material}.{PARAMETER_TABLE[parameter]}.{parameter}"
+
+
+def _lookup(document: dict[str, Any], key: str) -> float:
+    node: Any = document
+    for part in key.split("."):
+        if isinstance(node, list):  # regions / gauges by name, as `apply_overrides` does
+            node = next(item for item in node if item.get("name") == part)
+        else:
+            node = node[part]
+    return float(node)
+
+
+def perturbed(scene: Scene, key: str, factor: float) -> Scene:
+    """`scene` with the value at dotted `key` multiplied by `factor`."""
+    document = tomllib.loads(scene.toml)
+    value = _lookup(document, key)
+    return scene_from_document(apply_overrides(document, {key: value * factor}), scene.name)
+
+
+def partial_density(scene: Scene, material: str) -> np.ndarray:
+    """f_m ρ_m (g/cm³) of `material` at the scene's output times, (time, z, r)."""
+    from hydro.run import run
+
+    ds = run(scene)
+    return np.asarray(ds["partial_density"].sel(material=material).transpose("time", "z", "r"))
+
+
+def sensitivity(scene: Scene | str, parameter: str,
+                rel_steps: Sequence[float] = (1e-9, 1e-6, 1e-3),
+                times: Sequence[float] | None = None, material: str = "aluminum",
+                cell_threshold: float = 1e-6) -> Sensitivity:
+    """Response of `material`'s partial density to `parameter` × (1 + h) for each h.
+
+    `scene` a `Scene` or a built-in name/TOML path; `parameter` a short name of `material`'s
+    EoS/porosity parameters or any dotted scene key; `times` (s) the output times (default
+    the scene's). Runs the scene 1 + len(rel_steps) times."""
+    if isinstance(scene, str):
+        scene = load_scene(scene)
+    if times is not None:
+        document = apply_overrides(tomllib.loads(scene.toml),
+                                   {"time.outputs": list(times), "time.end": max(times)})
+        scene = scene_from_document(document, scene.name)
+    key = parameter_key(scene, parameter, material)
+    base = partial_density(scene, material)
+    steps = tuple(float(h) for h in rel_steps)
+    nt = base.shape[0]
+    rms, big, cells = (np.zeros((len(steps), nt)) for _ in range(3))
+    for i, h in enumerate(steps):
+        delta = partial_density(perturbed(scene, key, 1.0 + h), material) - base
+        rms[i] = np.sqrt(np.mean(delta ** 2, axis=(1, 2)))
+        big[i] = np.abs(delta).max(axis=(1, 2))
+        cells[i] = (np.abs(delta) > cell_threshold).sum(axis=(1, 2))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.full_like(rms, np.nan)
+        ratio[:-1] = np.where(rms[:-1] > 0.0, rms[1:] / rms[:-1], np.nan)
+    value = _lookup(tomllib.loads(scene.toml), key)
+    return Sensitivity(parameter, key, value, steps, tuple(scene.time.outputs), rms, big, ratio,
+                       cells, cell_threshold)
