@@ -43,9 +43,11 @@ def halo_cells(a, nr, nz, bc):
 def _boundary_node(kind, parity, own, interior, ghost, keep):
     """Value of a boundary node of kind `kind`: `own` its current value, `interior` the first
     interior node's, `ghost` the first ghost node's (the prescribed value on inflow sides);
-    an outflow node with `keep` > 0 (a free-surface node, `free_surface`) keeps its own."""
+    an outflow node with `keep` > 0 (a free-surface node, `free_surface`) keeps that share
+    of its own (keep = 1: all of it) and takes the rest from the interior node, so the rule is
+    continuous in the weight."""
     if kind == OUTFLOW:
-        return own if keep > 0.0 else interior
+        return keep * own + (1.0 - keep) * interior if keep > 0.0 else interior
     if kind == INFLOW:
         return ghost
     return 0.0 if parity < 0 else own

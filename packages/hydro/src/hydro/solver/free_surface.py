@@ -25,6 +25,13 @@ the outermost column (r = 1.575 cm, where the case wall and the aluminium move b
 the impact) heated its aluminium from 6e10 to 2e11 erg/g (c = 1.4–1.9e6 cm/s) and set the
 time step from 3 µs on: 1,407 steps at 64 × 488 and the high speed, 816 with this rule.
 
+The switch is a blend, not a sign test (issue 18): a node's weight is
+w = min(max(into · u_normal / `U_FREE`, 0), 1) (times the mass test), the node halo gives it
+w × its own velocity + (1 − w) × the copy, and the boundary work weighs its faces by 1 − w.
+With the sign test the round-off velocity (~1e-11 cm/s) of the quiet case bottom at z = 0
+decided node by node between the copy and the free node, so a 1e-15 change of a parameter
+changed the flyer plate at 0.3 µs by 1e-10 relative to a 1e-11 change's 1e-12.
+
 Node layout as in `layout`: r-side nodes (k, NG) and (k, NG + nr), z-side nodes (NG, j) and
 (NG + nz, j); the cells around node (k, j) are (k − 1, j − 1), (k − 1, j), (k, j − 1), (k, j).
 """
@@ -34,6 +41,10 @@ from numba import njit
 from hydro.solver.lagrange_directional import node_forces
 from hydro.solver.layout import NG, OUTFLOW, R_MAX, R_MIN, Z_MAX, Z_MIN
 from hydro.solver.strength_kernels import stress_node_forces
+
+#: Inward normal speed (cm/s) over which a boundary node goes from the copy (0) to the free
+#: surface (1): far below any physical speed of these scenes, far above round-off motion.
+U_FREE = 1.0e-2
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -52,23 +63,24 @@ def _interior_mass(density, volume, k, j, nr, nz):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _side_node(free, k, j, kind, u_normal, into, density, volume, nr, nz):
-    """Mark boundary node (k, j) of a side of kind `kind` if it is outflow, its normal velocity
-    `u_normal` points into the grid (`into` = +1 on the low sides, −1 on the high ones) and it
-    carries mass; clear it otherwise. Returns 1 if marked."""
+    """Weight free[k, j] in [0, 1] of boundary node (k, j) of a side of kind `kind`: outflow,
+    carrying mass, and its normal velocity `u_normal` into the grid (`into` = +1 on the low
+    sides, −1 on the high ones) as a fraction of `U_FREE` (module doc); 0 otherwise. Returns 1
+    if the weight is positive."""
     free[k, j] = 0.0
     if kind == OUTFLOW and into * u_normal > 0.0 \
             and _interior_mass(density, volume, k, j, nr, nz) > 0.0:
-        free[k, j] = 1.0
+        free[k, j] = min(into * u_normal / U_FREE, 1.0)
         return 1
     return 0
 
 
 @njit(cache=True, error_model="numpy")
 def receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz):
-    """free[k, j] = 1 on the outflow sides' boundary nodes (corners excepted) whose velocity
-    points into the grid and that carry mass, 0 on the other boundary nodes; returns how many
-    are marked. `vel_r`, `vel_z` (cm/s) the start-of-step node velocities, `density` (g/cm³)
-    the cells'."""
+    """free[k, j] > 0 (up to 1, `_side_node`) on the outflow sides' boundary nodes (corners
+    excepted) whose velocity points into the grid and that carry mass, 0 on the other boundary
+    nodes; returns how many are marked. `vel_r`, `vel_z` (cm/s) the start-of-step node
+    velocities, `density` (g/cm³) the cells'."""
     count = 0
     j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
     for k in range(k0 + 1, k1):

@@ -34,7 +34,7 @@ from numba import njit
 NORMAL_EPS = 1.0e-9
 #: Youngs gradient |∇f|₁ (index units; a sharp 0→1 interface gives 8) from which a phase's
 #: PLIC line counts fully; below it the share blends linearly toward the uniform one (f).
-GRAD_FULL = 1.0e-6
+GRAD_FULL = 1.0e-3
 #: Fractions within this of 0 or 1 count as empty or full in the reconstruction.
 FRAC_EPS = 1.0e-12
 #: `classify` codes besides a material index: a cell of void only, a mixed cell.

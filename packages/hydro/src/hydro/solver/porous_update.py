@@ -24,8 +24,12 @@ viscosity (which take the cell's largest material sound speed) see it — except
 solid's stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce times the elastic-branch
 speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous aluminium ahead of a
 precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
-itself (P = 0, α0) is the kink between the two and takes the larger, c̄. Where the material is
-absent, α is set to α0 (with the reference density ρ_p that gives P = 0).
+itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The switch is a
+blend, not a sign test (issue 18): c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ 0 falling linearly
+to 0 at P = `SOLID_BLEND` Pe; with the sign test the round-off pressure (±1e-4 dyne/cm²) of
+the unshocked sample chose between ce and cs (2.4× apart) cell by cell, and through the time
+step and the viscosity a 1e-15 change of a parameter moved the whole field. Where the
+material is absent, α is set to α0 (with the reference density ρ_p that gives P = 0).
 """
 
 import math
@@ -34,21 +38,25 @@ from numba import njit
 
 from hydro.materials import eos as eos_point
 from hydro.materials import porosity as pa
-from hydro.materials.layout import PA_ALPHA0
+from hydro.materials.layout import PA_ALPHA0, PA_PE
 from hydro.solver.layout import NG
+
+#: Width of the sound-speed blend from the solid's c̄ (P ≤ 0) to the elastic branch's h c̄,
+#: as a fraction of the elastic limit Pe (module doc).
+SOLID_BLEND = 1.0e-6
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _state(eos_id, ep, pp, rho, e, alpha):
     """(P (dyne/cm²), c (cm/s)) of the porous state at α from one evaluation of the solid EoS:
-    P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E), or c̄ where P ≤ 0 (module doc)."""
+    P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E), blended to c̄ toward P ≤ 0 (module doc)."""
     rho_s = alpha * rho
     ps, dps_drho, dps_de = eos_point.pressure_derivatives(eos_id, ep, rho_s, e)
     p = ps / alpha
     c2 = dps_drho + ps * dps_de / (rho_s * rho_s)
-    if p > 0.0:
-        h = pa.sound_speed_ratio(pp, alpha)
-        c2 = h * h * c2
+    h = pa.sound_speed_ratio(pp, alpha)
+    solid = min(max(1.0 - p / (SOLID_BLEND * pp[PA_PE]), 0.0), 1.0)
+    c2 = (h * h + (1.0 - h * h) * solid) * c2
     return p, math.sqrt(max(c2, 0.0))
 
 
