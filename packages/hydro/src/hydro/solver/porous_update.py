@@ -26,10 +26,11 @@ speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous alumin
 precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
 itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The switch is a
 blend, not a sign test (issue 18): c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ 0 falling linearly
-to 0 at P = `SOLID_BLEND` Pe; with the sign test the round-off pressure (±1e-4 dyne/cm²) of
-the unshocked sample chose between ce and cs (2.4× apart) cell by cell, and through the time
-step and the viscosity a 1e-15 change of a parameter moved the whole field. Where the
-material is absent, α is set to α0 (with the reference density ρ_p that gives P = 0).
+to 0 at P = `SOLID_BLEND` Pe (1e-3: a steeper blend turns the round-off noise of P into noise
+of c); with the sign test the round-off pressure (±1e-4 dyne/cm²) of the unshocked sample
+chose between ce and cs (2.4× apart) cell by cell, and through the time step and the
+viscosity a 1e-15 change of a parameter moved the whole field. Where the material is absent,
+α is set to α0 (with the reference density ρ_p that gives P = 0).
 """
 
 import math
@@ -43,7 +44,7 @@ from hydro.solver.layout import NG
 
 #: Width of the sound-speed blend from the solid's c̄ (P ≤ 0) to the elastic branch's h c̄,
 #: as a fraction of the elastic limit Pe (module doc).
-SOLID_BLEND = 1.0e-6
+SOLID_BLEND = 1.0e-3
 
 
 @njit(cache=True, error_model="numpy", inline="always")

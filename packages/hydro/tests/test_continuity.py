@@ -1,0 +1,143 @@
+"""Issue 18: the map aluminium parameter → density field is continuous.
+
+`hydro.sensitivity` runs a scene with a parameter multiplied by 1 + h for h = 1e-9 and 1e-6:
+a continuous, piecewise-smooth map responds linearly, so the 1e-6 response is ~1000 × the
+1e-9 one; a decision that flips (threshold, sign test, clip) gives a response that does not
+shrink with h. Bounds of the issue: at 1e-9, RMS ≤ 1e-6 g/cm³ and every cell ≤ 1e-4 g/cm³;
+ratio of the responses in [100, 10000].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hydro import load_scene, sensitivity
+from hydro.scene import scene_from_document
+from hydro.scenes.flyer_plate import overrides, planar_column
+from hydro.solver import free_surface, interface, porous_update
+from hydro.solver.layout import NG
+
+RMS_BOUND, CELL_BOUND = 1e-6, 1e-4
+
+
+def _assert_continuous(result, label):
+    for t, time in enumerate(result.times):
+        where = f"{label}, t = {time * 1e6:g} µs"
+        assert result.rms[0, t] <= RMS_BOUND, where
+        assert result.max[0, t] <= CELL_BOUND, where
+        assert 100.0 <= result.ratio[0, t] <= 1e4, where
+
+
+COLUMN_TIMES = [0.3e-6, 2e-6, 4e-6, 8e-6, 12e-6]
+
+
+@pytest.mark.parametrize("velocity", ["low", "medium", "high"])
+def test_the_flyer_plate_column_responds_linearly_to_gamma0(velocity):
+    """The issue's 1-D column (1 × 122 planar, no wall, strength, porosity or cutoff): the void
+    gap closing at impact no longer flips a decision (it moved two cells by 2.8e-3 for a
+    1e-15 change of gamma0). High speed to 12 µs; low and medium to 4 µs (later: open)."""
+    scene = scene_from_document(planar_column(velocity=velocity))
+    times = COLUMN_TIMES if velocity == "high" else COLUMN_TIMES[:3]
+    result = sensitivity(scene, "gamma0", rel_steps=(1e-9, 1e-6), times=times)
+    _assert_continuous(result, f"column {velocity}")
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="issue 18 open: at low and medium speed the column's response "
+                          "stops being linear after ~8 µs (ratio 6-30)", strict=False)
+@pytest.mark.parametrize("velocity", ["low", "medium"])
+def test_the_flyer_plate_column_is_continuous_to_12_us(velocity):
+    scene = scene_from_document(planar_column(velocity=velocity))
+    result = sensitivity(scene, "gamma0", rel_steps=(1e-9, 1e-6), times=COLUMN_TIMES)
+    _assert_continuous(result, f"column {velocity}")
+
+
+def test_the_flyer_plate_16x122_is_continuous_at_4_us():
+    """The flyer plate at 16 × 122, all three speeds, gamma0 and ps, to the first output time
+    (4 µs): within the bounds and linear (before: the porous sound-speed sign test and the
+    free-surface sign test flipped on round-off)."""
+    for velocity in ("low", "medium", "high"):
+        scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": 16, "grid.nz": 122})
+        for parameter in ("gamma0", "ps"):
+            result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6), times=[4e-6])
+            _assert_continuous(result, f"flyer {velocity} {parameter}")
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(reason="issue 18 open: later flips (after ~5 µs at 16 x 122) not yet "
+                          "found; see docs/solver.md 'Continuity'", strict=False)
+@pytest.mark.parametrize("velocity", ["low", "medium", "high"])
+@pytest.mark.parametrize("parameter", ["gamma0", "ps"])
+def test_the_flyer_plate_16x122_is_continuous_at_every_output(velocity, parameter):
+    """The acceptance check: 4, 8 and 12 µs."""
+    scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": 16, "grid.nz": 122,
+                                       "time.outputs": [4e-6, 8e-6, 12e-6]})
+    result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6))
+    _assert_continuous(result, f"flyer {velocity} {parameter}")
+
+
+def test_a_weak_phase_gradient_blends_continuously_to_the_uniform_share():
+    """A phase whose Youngs gradient is round-off gets (almost) the uniform share f, and the
+    share moves continuously as the gradient grows (it jumped from f to the PLIC share of an
+    arbitrary direction at the first non-zero bit)."""
+    shares = []
+    for eps in (0.0, 1e-16, 1e-12, 1e-6, 1e-2):
+        frac = np.zeros((2, 3, 3))
+        frac[0] = 0.5
+        frac[0, 2, :] += eps  # the phase above has a bit more of it
+        frac[1] = 1.0 - frac[0]
+        owner = np.full((3, 3), interface.MIXED, dtype=np.int64)
+        la, lb, ld = (np.zeros((2, 3, 3)) for _ in range(3))
+        interface.reconstruct(frac, 2, owner, la, lb, ld)
+        shares.append(interface.slab_fraction(frac[0, 1, 1], la[0, 1, 1], lb[0, 1, 1],
+                                              ld[0, 1, 1], 0.0, 1.0, 0.9, 1.0))
+    assert shares[0] == 0.5
+    assert abs(shares[1] - 0.5) < 1e-11
+    assert abs(shares[2] - 0.5) < 1e-7
+    assert shares[4] == pytest.approx(1.0)  # a real gradient: the phase lies at the top
+    assert shares[1] <= shares[2] <= shares[3] <= shares[4]
+
+
+def test_the_slab_area_keeps_its_digits_for_a_small_normal_component():
+    """Factored corner area: a = 1e-12 gives the aligned area to 1e-12, not to round-off over
+    a (the cancellation α² − (α − a)² lost 1e-4 of it)."""
+    d = 0.3
+    for a in (1e-12, 1e-9, 1e-6):
+        area = interface.area_below(a, 1.0 - a, d, 0.0, 1.0, 0.0, 1.0)
+        exact = (d - 0.5 * a) / (1.0 - a)
+        assert area == pytest.approx(exact, rel=1e-13, abs=1e-15)
+
+
+def test_the_porous_sound_speed_is_continuous_through_zero_pressure():
+    """c² blends from the solid's c̄² (P ≤ 0) to h² c̄² over 0 ≤ P ≤ SOLID_BLEND Pe."""
+    scene = load_scene("porous_piston")
+    mat = scene.materials["aluminum"]
+    ep, pp = mat.eos_params, mat.porosity_params
+    alpha = mat.initial_alpha
+    rho_p = mat.eos.rho0 / alpha
+    state = porous_update._state.py_func
+    speeds = [state(mat.eos_id, ep, pp, rho_p * (1.0 + x), 0.0, alpha)
+              for x in (-1e-12, -1e-15, 1e-15, 1e-12)]
+    cs = [c for _, c in speeds]
+    assert speeds[0][0] < 0.0 < speeds[-1][0]
+    assert max(cs) - min(cs) < 1e-6 * max(cs)
+
+
+def test_a_slow_receding_boundary_node_is_a_partial_free_surface():
+    """The free-surface weight rises linearly with the inward speed up to U_FREE, so a
+    round-off velocity gives a round-off weight (it was all or nothing on its sign)."""
+    nr = nz = 4
+    shape = (nz + 2 * NG + 1, nr + 2 * NG + 1)
+    vel_r, vel_z, free = np.zeros(shape), np.zeros(shape), np.zeros(shape)
+    density = np.ones((nz + 2 * NG, nr + 2 * NG))
+    volume = np.ones_like(density)
+    bc = np.array([3, 3, 3, 3], dtype=np.int64)  # every side outflow
+    from hydro.solver.layout import OUTFLOW
+    bc[:] = OUTFLOW
+    k = NG + 2
+    for u, weight in ((-1e-11, 0.0), (1e-11, 1e-9), (0.5 * free_surface.U_FREE, 0.5),
+                      (10.0, 1.0)):
+        vel_r[k, NG] = u  # the r_min side: inward is +r
+        free_surface.receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz)
+        assert free[k, NG] == pytest.approx(weight, rel=1e-12, abs=1e-300)
