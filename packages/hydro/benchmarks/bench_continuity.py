@@ -1,0 +1,60 @@
+"""Benchmark: is the map aluminium parameter → density field continuous? (issue 18)
+
+Run as `python packages/hydro/benchmarks/bench_continuity.py [NR]`; prints one markdown
+section. For the flyer plate at NR × (NR · 122/16) (default 16 × 122) at each of the three
+speeds, and for the 1-D column of the issue (`flyer_plate.planar_column`, 1 × 122, high
+speed), `hydro.sensitivity` multiplies one aluminium parameter by 1 + 1e-9 and 1 + 1e-6 and
+reports, at the output times, the RMS and largest change of the aluminium partial density
+and the ratio of the two responses (≈ 1000 for a continuous, piecewise-smooth map). The
+issue's bar: at 1e-9, RMS ≤ 1e-6 g/cm³ and max ≤ 1e-4 g/cm³; ratio in [100, 10000].
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from hydro import load_scene, sensitivity
+from hydro.scene import scene_from_document
+from hydro.scenes.flyer_plate import overrides, planar_column
+
+PARAMETERS = ("gamma0", "ps")
+TIMES = (4e-6, 8e-6, 12e-6)
+STEPS = (1e-9, 1e-6)
+
+
+def _rows(label: str, result) -> list[str]:
+    rows = []
+    for t, time_ in enumerate(result.times):
+        ok = (result.rms[0, t] <= 1e-6 and result.max[0, t] <= 1e-4
+              and 100.0 <= result.ratio[0, t] <= 1e4)
+        rows.append(f"| {label} | {result.parameter} | {time_ * 1e6:g} | {result.rms[0, t]:.3g} "
+                    f"| {result.max[0, t]:.3g} | {result.rms[1, t]:.3g} | "
+                    f"{result.ratio[0, t]:.4g} | {'yes' if ok else 'no'} |")
+    return rows
+
+
+def main() -> None:
+    nr = int(sys.argv[1]) if len(sys.argv) > 1 else 16
+    nz = round(nr * 122 / 16)
+    start = time.perf_counter()
+    rows = []
+    column = scene_from_document(planar_column(velocity="high"))
+    rows += _rows("column 1 × 122, high", sensitivity(column, "gamma0", STEPS,
+                                                      times=(0.3e-6, 2e-6) + TIMES))
+    for velocity in ("low", "medium", "high"):
+        scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": nr, "grid.nz": nz})
+        for parameter in PARAMETERS:
+            rows += _rows(f"flyer {nr} × {nz}, {velocity}",
+                          sensitivity(scene, parameter, STEPS, times=TIMES))
+    print("## Continuity of the parameter → density map (issue 18)\n")
+    print("Aluminium partial density change for a relative parameter step of 1e-9 (RMS, max) "
+          "and 1e-6 (RMS), and their ratio; 'bar' is RMS ≤ 1e-6, max ≤ 1e-4 g/cm³ and ratio "
+          f"in [100, 10000]. Wall time {time.perf_counter() - start:.0f} s.\n")
+    print("| scene | parameter | t (µs) | RMS 1e-9 | max 1e-9 | RMS 1e-6 | ratio | bar |")
+    print("|---|---|---|---|---|---|---|---|")
+    print("\n".join(rows))
+
+
+if __name__ == "__main__":
+    main()
