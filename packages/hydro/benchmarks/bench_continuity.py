@@ -41,7 +41,7 @@ def main() -> None:
     rows = []
     column = scene_from_document(planar_column(velocity="high"))
     rows += _rows("column 1 × 122, high", sensitivity(column, "gamma0", STEPS,
-                                                      times=(0.3e-6, 2e-6) + TIMES))
+                                                      times=(0.3e-6, 2e-6, *TIMES)))
     for velocity in ("low", "medium", "high"):
         scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": nr, "grid.nz": nz})
         for parameter in PARAMETERS:
