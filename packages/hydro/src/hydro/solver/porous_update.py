@@ -25,9 +25,10 @@ solid's stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce
 speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous aluminium ahead of a
 precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
 itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The switch is a
-blend, not a sign test (issue 18): c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ 0 falling linearly
-to 0 at P = `SOLID_BLEND` Pe (1e-3: a steeper blend turns the round-off noise of P into noise
-of c); with the sign test the round-off pressure (±1e-4 dyne/cm²) of the unshocked sample
+blend, not a sign test (issue 18): c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ `SOLID_FLAT` Pe
+(1e-4 Pe: the round-off pressures of a resting sample lie well inside this flat part, so their
+noise does not reach c) falling linearly to 0 at P = `SOLID_BLEND` Pe (1e-3 Pe); with the sign
+test the round-off pressure (±1e-4 dyne/cm²) of the unshocked sample
 chose between ce and cs (2.4× apart) cell by cell, and through the time step and the
 viscosity a 1e-15 change of a parameter moved the whole field. Where the material is absent,
 α is set to α0 (with the reference density ρ_p that gives P = 0).
@@ -42,9 +43,10 @@ from hydro.materials import porosity as pa
 from hydro.materials.layout import PA_ALPHA0, PA_PE
 from hydro.solver.layout import NG
 
-#: Width of the sound-speed blend from the solid's c̄ (P ≤ 0) to the elastic branch's h c̄,
-#: as a fraction of the elastic limit Pe (module doc).
-SOLID_BLEND = 1.0e-3
+#: The sound-speed blend from the solid's c̄ to the elastic branch's h c̄ runs from
+#: P = SOLID_FLAT Pe (c̄ below) to P = SOLID_BLEND Pe (h c̄ above) (module doc).
+SOLID_FLAT = 1.0e-2
+SOLID_BLEND = 1.0e-1
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -56,7 +58,8 @@ def _state(eos_id, ep, pp, rho, e, alpha):
     p = ps / alpha
     c2 = dps_drho + ps * dps_de / (rho_s * rho_s)
     h = pa.sound_speed_ratio(pp, alpha)
-    solid = min(max(1.0 - p / (SOLID_BLEND * pp[PA_PE]), 0.0), 1.0)
+    pe = pp[PA_PE]
+    solid = min(max((SOLID_BLEND * pe - p) / ((SOLID_BLEND - SOLID_FLAT) * pe), 0.0), 1.0)
     c2 = (h * h + (1.0 - h * h) * solid) * c2
     return p, math.sqrt(max(c2, 0.0))
 

@@ -50,7 +50,10 @@ SOLID_TENSION_FRACTION = 0.01
 #: Default tension limit of a porous material: this fraction of its elastic limit Pe.
 POROUS_TENSION_FRACTION = 1.0e-3
 _ITER = 80
-_REL_TOL = 1.0e-13
+#: Bracket width at which `cut_density` stops: round-off, so that where the iteration stops
+#: cannot change the answer above round-off (issue 18; 1e-13 before, a jump of up to 1e-13 in
+#: ρ* between neighbouring inputs); Newton's own fixed point ends it sooner.
+_REL_TOL = 4.0e-16
 
 
 def default_tension_limit(material: Material) -> float:
@@ -94,11 +97,13 @@ def cut_density(eos_id, ep, alpha, rho, e, p_min):
             hi = x
         else:
             lo = x
-        if hi - lo <= _REL_TOL * hi:
+        if g == 0.0 or hi - lo <= _REL_TOL * hi:
             break
         x_new = x - g / dg if dg > 0.0 else 0.5 * (lo + hi)
         if not (lo < x_new < hi):
             x_new = 0.5 * (lo + hi)
+        if x_new == x:
+            break
         x = x_new
     return hi
 
