@@ -18,6 +18,15 @@ distension. Two kernels, both only in the interior cells that hold the material 
 * `porous_eos_present` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
   remapped state (the check at the end of a step, the read-out).
 
+The flat-part rule is continuous in α^n (issue 18): it applied to α^n ≥ α0 only, while a
+state one bit below α0 in tension (the remap's α-mass / mass rounds either way) integrated
+from its own (P^n, α^n), and the two starts differ by the elastic α change over |P^n| —
+~1e-7 in α, ~1e5 dyne/cm² in P at P^n ≈ −1e5 — so the precursor foot, where the sample
+passes through P ≈ 0, chose one or the other on the last bit. Now α^n within `ALPHA0_SNAP`
+(1e-14) of α0 counts as α0, and over the next `ALPHA0_BLEND` (1e-12) below it the start
+point slides linearly from (0, α0) to (P^n, α^n); the remaining jump, where P^n crosses 0
+with α^n in that band, is below 2.5e-13 in α.
+
 Both give the porous sound speed c² = h(α)² c̄²(αρ, E), so the time step and the artificial
 viscosity (which take the cell's largest material sound speed) see it — except in tension at
 α = α0 (`_state`): there α cannot grow (1 ≤ α ≤ α0), so the material answers with its
@@ -45,8 +54,13 @@ from hydro.solver.layout import NG
 
 #: The sound-speed blend from the solid's c̄ to the elastic branch's h c̄ runs from
 #: P = SOLID_FLAT Pe (c̄ below) to P = SOLID_BLEND Pe (h c̄ above) (module doc).
-SOLID_FLAT = 1.0e-2
-SOLID_BLEND = 1.0e-1
+SOLID_FLAT = 1.0e-4
+SOLID_BLEND = 1.0e-3
+#: A tension start state (P^n ≤ 0) within `ALPHA0_SNAP` below α0 is on the flat part (start
+#: from (0, α0)); one more than `ALPHA0_BLEND` below α0 starts from itself; between, the start
+#: point slides linearly (module doc).
+ALPHA0_SNAP = 1.0e-14
+ALPHA0_BLEND = 1.0e-12
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -73,18 +87,31 @@ def _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0):
         # P = P̄(ρ, E) exactly, without the iteration of `porosity.update`
         return 1.0
     a0 = pp[PA_ALPHA0]
-    if a_old >= a0 and p_start <= 0.0:
-        # on the flat part α = α0 (P ≤ 0) of the clipped elastic branch through (0, α0): a
-        # state still in tension stays on it, α = α0 exactly; reloading leaves it at P = 0
-        if p_at_a0 <= 0.0:
-            return a0
-        p_start = 0.0
+    if p_start <= 0.0:
+        w = _flat_weight(pp, a_old)
+        if w >= 1.0:
+            # on the flat part α = α0 (P ≤ 0) of the clipped elastic branch through (0, α0): a
+            # state still in tension stays on it, α = α0 exactly; reloading leaves it at P = 0
+            if p_at_a0 <= 0.0:
+                return a0
+            a_old, p_start = a0, 0.0
+        elif w > 0.0:
+            # within ALPHA0_BLEND below α0: the start slides toward (0, α0) (module doc)
+            a_old, p_start = (1.0 - w) * a_old + w * a0, (1.0 - w) * p_start
     return pa.update_alpha(eos_id, ep, pp, r, e, a_old, p_start)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _flat_weight(pp, a_old):
+    """1 for α_old within `ALPHA0_SNAP` of α0 (the flat part), 0 below α0 − `ALPHA0_BLEND`,
+    linear between."""
+    gap = pp[PA_ALPHA0] - a_old
+    return min(max((ALPHA0_BLEND - gap) / (ALPHA0_BLEND - ALPHA0_SNAP), 0.0), 1.0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _on_flat_part(pp, a_old, p_start):
-    return a_old >= pp[PA_ALPHA0] and p_start <= 0.0 and a_old > 1.0
+    return a_old >= pp[PA_ALPHA0] - ALPHA0_SNAP and p_start <= 0.0 and a_old > 1.0
 
 
 @njit(cache=True, error_model="numpy")
