@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from hydro import load_scene, sensitivity
+from hydro.materials import porosity
 from hydro.scene import scene_from_document
 from hydro.scenes.flyer_plate import overrides, planar_column
 from hydro.solver import free_surface, interface, porous_update
@@ -141,3 +142,38 @@ def test_a_slow_receding_boundary_node_is_a_partial_free_surface():
         vel_r[k, NG] = u  # the r_min side: inward is +r
         free_surface.receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz)
         assert free[k, NG] == pytest.approx(weight, rel=1e-12, abs=1e-300)
+
+
+def test_the_flat_part_rule_is_continuous_below_alpha0():
+    """A tension start state one bit below α0 updates like the state at α0 (before: it
+    integrated from its own (P^n, α^n), ~1e-7 in α away at P^n = −1e5 dyne/cm²)."""
+    scene = load_scene("porous_piston")
+    mat = scene.materials["aluminum"]
+    ep, pp = mat.eos_params, mat.porosity_params
+    a0 = mat.initial_alpha
+    rho = 1.0005 * mat.eos.rho0 / a0  # compressed a little: P > 0 at α0
+    new_alpha = porous_update._new_alpha.py_func
+    p_at_a0 = porous_update._state.py_func(mat.eos_id, ep, pp, rho, 0.0, a0)[0]
+    assert p_at_a0 > 0.0
+    at_a0 = new_alpha(mat.eos_id, ep, pp, rho, 0.0, a0, -1e5, p_at_a0)
+    # one bit below α0: the flat part, exactly as at α0
+    assert new_alpha(mat.eos_id, ep, pp, rho, 0.0, np.nextafter(a0, 0.0), -1e5,
+                     p_at_a0) == at_a0
+    # across the band α0 − 1e-12 … α0 − 1e-14 the result moves monotonically from the flat
+    # part's to the state's own start, and is the own start's beyond it
+    gaps = (2e-14, 1e-13, 3e-13, 6e-13, 9.9e-13, 2e-12)
+    values = [new_alpha(mat.eos_id, ep, pp, rho, 0.0, a0 - g, -1e5, p_at_a0) for g in gaps]
+    own = porosity.update_alpha(mat.eos_id, ep, pp, rho, 0.0, a0 - 2e-12, -1e5)
+    assert values[-1] == pytest.approx(own, abs=1e-15)
+    steps = np.diff([at_a0, *values])
+    assert np.all(steps <= 1e-15) or np.all(steps >= -1e-15)
+    assert abs(values[0] - at_a0) < 0.05 * abs(own - at_a0)
+
+
+def test_the_porous_piston_no_longer_amplifies_a_1e_15_change():
+    """porous_piston (400 cells), gamma0 × (1 + 1e-15): the flat-part flip made the density
+    move by 6.7e-6 g/cm³ RMS at 2.5 µs; now round-off growth in the precursor foot leaves
+    ~1e-8 (not yet linear in the step: docs/solver.md 'Continuity')."""
+    scene = load_scene("porous_piston", {"grid.nz": 400})
+    result = sensitivity(scene, "gamma0", rel_steps=(1e-15,), times=[2.5e-6], cell_threshold=1e-9)
+    assert result.rms[0, 0] < 2e-7
