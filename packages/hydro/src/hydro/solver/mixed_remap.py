@@ -207,16 +207,35 @@ def _merge_residues(vol, mass, emass, post, n):
 @njit(cache=True, error_model="numpy")
 def _conserved(f, r, e, pre_vol, vf, mf, ef, dk, dj, wv, wm, we, nr, nz):
     """One material's volume (cm³), mass (g) and internal energy (erg) in each interior cell
-    after the sweep's fluxes."""
+    after the sweep's fluxes.
+
+    What stays of the cell's own material is written as ρ (V_m − V_out) and E ρ (V_m − V_out)
+    plus the outgoing fluxes' departure from the cell's own ρ and E (zero for donor-cell faces),
+    not as m − m_out: when a material nearly empties its cell the difference m − m_out loses
+    all its digits, and the residue's density (m − m_out)/(V_m − V_out) was round-off — a
+    1.5e-11 steel residue at the flyer's rear surface got a noise pressure that pushed its
+    nearly massless node (issue 18). Algebraically the same sums, conserved as before."""
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
             vm = f[k, j] * pre_vol[k, j]
-            mm = r[k, j] * vm
-            wv[k, j] = vm + vf[k, j] - vf[k + dk, j + dj]
-            wm[k, j] = mm + mf[k, j] - mf[k + dk, j + dj]
-            we[k, j] = e[k, j] * mm + ef[k, j] - ef[k + dk, j + dj]
+            rho, ener = r[k, j], e[k, j]
+            v_lo, v_hi = vf[k, j], vf[k + dk, j + dj]
+            m_lo, m_hi = mf[k, j], mf[k + dk, j + dj]
+            e_lo, e_hi = ef[k, j], ef[k + dk, j + dj]
+            out_lo, out_hi = v_lo < 0.0, v_hi > 0.0
+            v_out = (-v_lo if out_lo else 0.0) + (v_hi if out_hi else 0.0)
+            v_in = (v_lo if not out_lo else 0.0) - (v_hi if not out_hi else 0.0)
+            m_out = (-m_lo if out_lo else 0.0) + (m_hi if out_hi else 0.0)
+            m_in = (m_lo if not out_lo else 0.0) - (m_hi if not out_hi else 0.0)
+            e_out = (-e_lo if out_lo else 0.0) + (e_hi if out_hi else 0.0)
+            e_in = (e_lo if not out_lo else 0.0) - (e_hi if not out_hi else 0.0)
+            stay = vm - v_out
+            m_extra = m_out - rho * v_out  # the outgoing faces' slope part (0: donor cell)
+            wv[k, j] = stay + v_in
+            wm[k, j] = rho * stay - m_extra + m_in
+            we[k, j] = ener * (rho * stay - m_extra) - (e_out - ener * m_out) + e_in
 
 
 @njit(cache=True, error_model="numpy", inline="always")
