@@ -15,7 +15,7 @@ import pytest
 from hydro import load_scene, sensitivity
 from hydro.materials import porosity
 from hydro.scene import scene_from_document
-from hydro.scenes.flyer_plate import overrides, planar_column
+from hydro.scenes.flyer_plate import inferred_parameters, overrides, planar_column
 from hydro.solver import free_surface, interface, porous_update
 from hydro.solver.layout import NG
 
@@ -55,12 +55,13 @@ def test_the_flyer_plate_column_is_continuous_to_12_us(velocity):
 
 
 def test_the_flyer_plate_16x122_is_continuous_at_4_us():
-    """The flyer plate at 16 × 122, all three speeds, gamma0 and ps, to the first output time
-    (4 µs): within the bounds and linear (before: the porous sound-speed sign test and the
-    free-surface sign test flipped on round-off)."""
+    """The flyer plate at 16 × 122, all three speeds, each of the nine aluminium parameters,
+    to the first output time (4 µs): within the bounds and linear (before: 0.03 g/cm³ RMS for
+    gamma0 at the high speed, the PLIC, porous sound-speed and free-surface rules flipping
+    on round-off)."""
     for velocity in ("low", "medium", "high"):
         scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": 16, "grid.nz": 122})
-        for parameter in ("gamma0", "ps"):
+        for parameter in inferred_parameters():
             result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6), times=[4e-6])
             _assert_continuous(result, f"flyer {velocity} {parameter}")
 
