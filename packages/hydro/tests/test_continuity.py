@@ -157,18 +157,18 @@ def test_the_flat_part_rule_is_continuous_below_alpha0():
     p_at_a0 = porous_update._state.py_func(mat.eos_id, ep, pp, rho, 0.0, a0)[0]
     assert p_at_a0 > 0.0
     at_a0 = new_alpha(mat.eos_id, ep, pp, rho, 0.0, a0, -1e5, p_at_a0)
-    # one bit below α0: the flat part, exactly as at α0
-    assert new_alpha(mat.eos_id, ep, pp, rho, 0.0, np.nextafter(a0, 0.0), -1e5,
-                     p_at_a0) == at_a0
-    # across the band α0 − 1e-12 … α0 − 1e-14 the result moves monotonically from the flat
-    # part's to the state's own start, and is the own start's beyond it
-    gaps = (2e-14, 1e-13, 3e-13, 6e-13, 9.9e-13, 2e-12)
+    # one bit below α0: as at α0 to well within round-off of P (a jump of ~1e-7 in α before)
+    below = new_alpha(mat.eos_id, ep, pp, rho, 0.0, np.nextafter(a0, 0.0), -1e5, p_at_a0)
+    assert abs(below - at_a0) < 1e-14
+    # the start slides to the state's own over α0 − α^n up to |dα/dP|(α0) |P^n| ≈ 1.8e-7
+    scale = abs(porosity.dalpha_dp_elastic(pp, a0)) * 1e5
+    gaps = scale * np.array([1e-6, 0.1, 0.3, 0.6, 0.99, 1.5])
     values = [new_alpha(mat.eos_id, ep, pp, rho, 0.0, a0 - g, -1e5, p_at_a0) for g in gaps]
-    own = porosity.update_alpha(mat.eos_id, ep, pp, rho, 0.0, a0 - 2e-12, -1e5)
+    own = porosity.update_alpha(mat.eos_id, ep, pp, rho, 0.0, a0 - gaps[-1], -1e5)
     assert values[-1] == pytest.approx(own, abs=1e-15)
     steps = np.diff([at_a0, *values])
     assert np.all(steps <= 1e-15) or np.all(steps >= -1e-15)
-    assert abs(values[0] - at_a0) < 0.05 * abs(own - at_a0)
+    assert abs(values[0] - at_a0) < 1e-5 * abs(own - at_a0)
 
 
 def test_the_porous_piston_no_longer_amplifies_a_1e_15_change():

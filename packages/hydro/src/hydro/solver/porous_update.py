@@ -22,10 +22,11 @@ The flat-part rule is continuous in α^n (issue 18): it applied to α^n ≥ α0 
 state one bit below α0 in tension (the remap's α-mass / mass rounds either way) integrated
 from its own (P^n, α^n), and the two starts differ by the elastic α change over |P^n| —
 ~1e-7 in α, ~1e5 dyne/cm² in P at P^n ≈ −1e5 — so the precursor foot, where the sample
-passes through P ≈ 0, chose one or the other on the last bit. Now α^n within `ALPHA0_SNAP`
-(1e-14) of α0 counts as α0, and over the next `ALPHA0_BLEND` (1e-12) below it the start
-point slides linearly from (0, α0) to (P^n, α^n); the remaining jump, where P^n crosses 0
-with α^n in that band, is below 2.5e-13 in α.
+passes through P ≈ 0, chose one or the other on the last bit. Now the start slides linearly
+from (0, α0) to (P^n, α^n) as α0 − α^n goes from 0 to that α change, |dα/dP|(α0) |P^n|: on
+the scale of the jump itself, so the round-off of α^n (1e-16) moves the start pressure by
+1e-16 / |dα/dP| ≈ 6e-5 dyne/cm², the round-off of P. (A fixed band of 1e-14…1e-12 in α,
+tried first, turned that round-off into ~1 dyne/cm² at P^n = −5e3: 1e-16 × |P^n| / 1e-12.)
 
 Both give the porous sound speed c² = h(α)² c̄²(αρ, E), so the time step and the artificial
 viscosity (which take the cell's largest material sound speed) see it — except in tension at
@@ -56,11 +57,6 @@ from hydro.solver.layout import NG
 #: P = SOLID_FLAT Pe (c̄ below) to P = SOLID_BLEND Pe (h c̄ above) (module doc).
 SOLID_FLAT = 1.0e-4
 SOLID_BLEND = 1.0e-3
-#: A tension start state (P^n ≤ 0) within `ALPHA0_SNAP` below α0 is on the flat part (start
-#: from (0, α0)); one more than `ALPHA0_BLEND` below α0 starts from itself; between, the start
-#: point slides linearly (module doc).
-ALPHA0_SNAP = 1.0e-14
-ALPHA0_BLEND = 1.0e-12
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -88,7 +84,7 @@ def _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0):
         return 1.0
     a0 = pp[PA_ALPHA0]
     if p_start <= 0.0:
-        w = _flat_weight(pp, a_old)
+        w = _flat_weight(pp, a_old, p_start)
         if w >= 1.0:
             # on the flat part α = α0 (P ≤ 0) of the clipped elastic branch through (0, α0): a
             # state still in tension stays on it, α = α0 exactly; reloading leaves it at P = 0
@@ -96,22 +92,27 @@ def _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0):
                 return a0
             a_old, p_start = a0, 0.0
         elif w > 0.0:
-            # within ALPHA0_BLEND below α0: the start slides toward (0, α0) (module doc)
+            # near α0 on the scale of the branch's α change over |P^n|: the start slides
+            # toward (0, α0) (module doc)
             a_old, p_start = (1.0 - w) * a_old + w * a0, (1.0 - w) * p_start
     return pa.update_alpha(eos_id, ep, pp, r, e, a_old, p_start)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _flat_weight(pp, a_old):
-    """1 for α_old within `ALPHA0_SNAP` of α0 (the flat part), 0 below α0 − `ALPHA0_BLEND`,
-    linear between."""
+def _flat_weight(pp, a_old, p_start):
+    """How much of a tension start state (P^n = `p_start` ≤ 0) is on the flat part: 1 at
+    α_old ≥ α0, falling linearly to 0 where α0 − α_old reaches the elastic branch's α change
+    over |P^n|, |dα/dP|(α0) |P^n| (module doc)."""
     gap = pp[PA_ALPHA0] - a_old
-    return min(max((ALPHA0_BLEND - gap) / (ALPHA0_BLEND - ALPHA0_SNAP), 0.0), 1.0)
+    if gap <= 0.0:
+        return 1.0
+    scale = abs(pa.dalpha_dp_elastic(pp, pp[PA_ALPHA0])) * abs(p_start)
+    return max(1.0 - gap / scale, 0.0) if scale > 0.0 else 0.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _on_flat_part(pp, a_old, p_start):
-    return a_old >= pp[PA_ALPHA0] - ALPHA0_SNAP and p_start <= 0.0 and a_old > 1.0
+    return a_old >= pp[PA_ALPHA0] and p_start <= 0.0 and a_old > 1.0
 
 
 @njit(cache=True, error_model="numpy")
