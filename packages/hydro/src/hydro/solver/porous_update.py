@@ -18,14 +18,30 @@ distension. Two kernels, both only in the interior cells that hold the material 
 * `porous_eos_present` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
   remapped state (the check at the end of a step, the read-out).
 
+The flat-part rule is continuous in α^n (issue 18): it applied to α^n ≥ α0 only, while a
+state one bit below α0 in tension (the remap's α-mass / mass rounds either way) integrated
+from its own (P^n, α^n), and the two starts differ by the elastic α change over |P^n| —
+~1e-7 in α, ~1e5 dyne/cm² in P at P^n ≈ −1e5 — so the precursor foot, where the sample
+passes through P ≈ 0, chose one or the other on the last bit. Now the start slides linearly
+from (0, α0) to (P^n, α^n) as α0 − α^n goes from 0 to that α change, |dα/dP|(α0) |P^n|: on
+the scale of the jump itself, so the round-off of α^n (1e-16) moves the start pressure by
+1e-16 / |dα/dP| ≈ 6e-5 dyne/cm², the round-off of P. (A fixed band of 1e-14…1e-12 in α,
+tried first, turned that round-off into ~1 dyne/cm² at P^n = −5e3: 1e-16 × |P^n| / 1e-12.)
+
 Both give the porous sound speed c² = h(α)² c̄²(αρ, E), so the time step and the artificial
 viscosity (which take the cell's largest material sound speed) see it — except in tension at
 α = α0 (`_state`): there α cannot grow (1 ≤ α ≤ α0), so the material answers with its
 solid's stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce times the elastic-branch
 speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous aluminium ahead of a
 precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
-itself (P = 0, α0) is the kink between the two and takes the larger, c̄. Where the material is
-absent, α is set to α0 (with the reference density ρ_p that gives P = 0).
+itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The switch is a
+blend, not a sign test (issue 18): c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ `SOLID_FLAT` Pe
+(1e-4 Pe: the round-off pressures of a resting sample lie well inside this flat part, so their
+noise does not reach c) falling linearly to 0 at P = `SOLID_BLEND` Pe (1e-3 Pe); with the sign
+test the round-off pressure (±1e-4 dyne/cm²) of the unshocked sample
+chose between ce and cs (2.4× apart) cell by cell, and through the time step and the
+viscosity a 1e-15 change of a parameter moved the whole field. Where the material is absent,
+α is set to α0 (with the reference density ρ_p that gives P = 0).
 """
 
 import math
@@ -34,21 +50,27 @@ from numba import njit
 
 from hydro.materials import eos as eos_point
 from hydro.materials import porosity as pa
-from hydro.materials.layout import PA_ALPHA0
+from hydro.materials.layout import PA_ALPHA0, PA_PE
 from hydro.solver.layout import NG
+
+#: The sound-speed blend from the solid's c̄ to the elastic branch's h c̄ runs from
+#: P = SOLID_FLAT Pe (c̄ below) to P = SOLID_BLEND Pe (h c̄ above) (module doc).
+SOLID_FLAT = 1.0e-4
+SOLID_BLEND = 1.0e-3
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _state(eos_id, ep, pp, rho, e, alpha):
     """(P (dyne/cm²), c (cm/s)) of the porous state at α from one evaluation of the solid EoS:
-    P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E), or c̄ where P ≤ 0 (module doc)."""
+    P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E), blended to c̄ toward P ≤ 0 (module doc)."""
     rho_s = alpha * rho
     ps, dps_drho, dps_de = eos_point.pressure_derivatives(eos_id, ep, rho_s, e)
     p = ps / alpha
     c2 = dps_drho + ps * dps_de / (rho_s * rho_s)
-    if p > 0.0:
-        h = pa.sound_speed_ratio(pp, alpha)
-        c2 = h * h * c2
+    h = pa.sound_speed_ratio(pp, alpha)
+    pe = pp[PA_PE]
+    solid = min(max((SOLID_BLEND * pe - p) / ((SOLID_BLEND - SOLID_FLAT) * pe), 0.0), 1.0)
+    c2 = (h * h + (1.0 - h * h) * solid) * c2
     return p, math.sqrt(max(c2, 0.0))
 
 
@@ -61,13 +83,31 @@ def _new_alpha(eos_id, ep, pp, r, e, a_old, p_start, p_at_a0):
         # P = P̄(ρ, E) exactly, without the iteration of `porosity.update`
         return 1.0
     a0 = pp[PA_ALPHA0]
-    if a_old >= a0 and p_start <= 0.0:
-        # on the flat part α = α0 (P ≤ 0) of the clipped elastic branch through (0, α0): a
-        # state still in tension stays on it, α = α0 exactly; reloading leaves it at P = 0
-        if p_at_a0 <= 0.0:
-            return a0
-        p_start = 0.0
+    if p_start <= 0.0:
+        w = _flat_weight(pp, a_old, p_start)
+        if w >= 1.0:
+            # on the flat part α = α0 (P ≤ 0) of the clipped elastic branch through (0, α0): a
+            # state still in tension stays on it, α = α0 exactly; reloading leaves it at P = 0
+            if p_at_a0 <= 0.0:
+                return a0
+            a_old, p_start = a0, 0.0
+        elif w > 0.0:
+            # near α0 on the scale of the branch's α change over |P^n|: the start slides
+            # toward (0, α0) (module doc)
+            a_old, p_start = (1.0 - w) * a_old + w * a0, (1.0 - w) * p_start
     return pa.update_alpha(eos_id, ep, pp, r, e, a_old, p_start)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _flat_weight(pp, a_old, p_start):
+    """How much of a tension start state (P^n = `p_start` ≤ 0) is on the flat part: 1 at
+    α_old ≥ α0, falling linearly to 0 where α0 − α_old reaches the elastic branch's α change
+    over |P^n|, |dα/dP|(α0) |P^n| (module doc)."""
+    gap = pp[PA_ALPHA0] - a_old
+    if gap <= 0.0:
+        return 1.0
+    scale = abs(pa.dalpha_dp_elastic(pp, pp[PA_ALPHA0])) * abs(p_start)
+    return max(1.0 - gap / scale, 0.0) if scale > 0.0 else 0.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
