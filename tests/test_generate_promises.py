@@ -185,13 +185,13 @@ def test_two_runs_started_together_leave_one_sound_dataset(config_file, tmp_path
     ("5.1e5", 5.1e5), ("5.1e+5", 5.1e5), ("1e-6", 1e-6), ("12", 12), ("-3.5E2", -350.0),
 ])
 def test_numbers_in_overrides_read_as_written(value, expected):
-    overrides = _cli_module()._overrides([f"sampling.box.ce={value}"])
+    overrides = _cli_module().parse_overrides([f"sampling.box.ce={value}"])
     assert overrides["sampling.box.ce"] == expected
     assert type(overrides["sampling.box.ce"]) is type(expected)
 
 
 def test_a_box_override_in_e_notation_is_accepted():
-    config = load_config("demo", _cli_module()._overrides(["sampling.box.ce=[5.1e5, 5.2e5]"]))
+    config = load_config("demo", _cli_module().parse_overrides(["sampling.box.ce=[5.1e5, 5.2e5]"]))
     assert config.box["ce"] == (5.1e5, 5.2e5)
 
 

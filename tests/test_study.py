@@ -155,3 +155,14 @@ def test_findings_follow_the_numbers():
     got = {f.claim.split(" (")[0]: f.holds for f in findings.check(metrics)}
     assert list(got.values()) == [True, True, False, False, True]
     assert findings.check({})[0].holds is None
+
+
+def test_study_overrides_read_numbers_as_written():
+    """`-s evaluate.seed=...` and the dataset's overrides take `5.1e5` as a number (not the
+    YAML 1.1 string), as generate.py does."""
+    from datagen.config import parse_overrides
+
+    config = study_config.load("demo", parse_overrides(
+        ["dataset.set.sampling.box.ce=[1.6e5, 4.9e5]", "evaluate.n_posterior=1e2"]))
+    assert config.dataset.set["sampling.box.ce"] == [1.6e5, 4.9e5]
+    assert config.evaluate.n_posterior == 100

@@ -31,21 +31,8 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMB
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from datagen.check import DatasetError, check, merge, repair, summary  # noqa: E402
-from datagen.config import ConfigError, load_config, read_yaml  # noqa: E402
+from datagen.config import ConfigError, load_config, parse_overrides  # noqa: E402
 from datagen.store import PartBusyError  # noqa: E402
-
-
-def _overrides(pairs: list[str]) -> dict:
-    result = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep or not key:
-            raise ConfigError(pair, "override must be KEY=VALUE")
-        try:
-            result[key] = read_yaml(value)
-        except ValueError as error:
-            raise ConfigError(key, f"value {value!r} is not valid YAML: {error}") from None
-    return result
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -99,7 +86,7 @@ def _repair(out: Path) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
-    config = load_config(args.config, _overrides(args.set))
+    config = load_config(args.config, parse_overrides(args.set))
     if args.workers is not None and args.workers < 1:
         raise ConfigError("--workers", f"must be ≥ 1, got {args.workers}")
     from datagen.generate import generate  # hydro and radiography: after the config's check

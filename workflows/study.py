@@ -28,20 +28,9 @@ from pathlib import Path
 # and evaluation use every core torch sees.
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from datagen.config import parse_overrides
 from pipeline import config as study_config
 from pipeline.config import STAGES, StudyConfigError
-
-
-def _overrides(pairs: list[str]) -> dict:
-    import yaml
-
-    result = {}
-    for pair in pairs:
-        key, sep, value = pair.partition("=")
-        if not sep or not key:
-            raise StudyConfigError(pair, "override must be KEY=VALUE")
-        result[key] = yaml.safe_load(value)
-    return result
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -73,7 +62,7 @@ def _load_saved(out: Path) -> study_config.StudyConfig:
     if not path.is_file():
         raise StudyConfigError(str(out), "holds no study (no study.json); run `study.py run` first")
     saved = json.loads(path.read_text())
-    return study_config.load(saved["config"], _overrides(saved["set"]))
+    return study_config.load(saved["config"], parse_overrides(saved["set"]))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -85,7 +74,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "report":
             print(f"report: {write_report(_load_saved(args.out), args.out)}")
             return 0
-        config = study_config.load(args.config, _overrides(args.set))
+        config = study_config.load(args.config, parse_overrides(args.set))
         if args.command == "plan":
             for stage, commands in runner.plan(config, args.out).items():
                 for command in commands:

@@ -123,6 +123,21 @@ def _yaml_loader():
     return Loader
 
 
+def parse_overrides(pairs: list[str]) -> dict[str, Any]:
+    """`-s KEY=VALUE` pairs as {key: value}, each value read by `read_yaml`; `ConfigError`
+    naming the pair or key when malformed."""
+    result = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise ConfigError(pair, "override must be KEY=VALUE")
+        try:
+            result[key] = read_yaml(value)
+        except ValueError as error:
+            raise ConfigError(key, f"value {value!r} is not valid YAML: {error}") from None
+    return result
+
+
 def read_yaml(text: str) -> Any:
     """Parse YAML with numbers read as written (`5.1e5` is a float); `ValueError` if invalid."""
     import yaml

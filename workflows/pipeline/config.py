@@ -121,7 +121,9 @@ def from_mapping(document: Mapping[str, Any]) -> StudyConfig:
             raise StudyConfigError("train.experiments",
                                    f"unknown {name!r} (known: {', '.join(EXPERIMENTS)})")
     n_posterior = ev.get("n_posterior", 1000)
-    if not isinstance(n_posterior, int) or n_posterior < 2:
+    if isinstance(n_posterior, float) and n_posterior.is_integer():
+        n_posterior = int(n_posterior)  # 1e3 written for 1,000
+    if not isinstance(n_posterior, int) or isinstance(n_posterior, bool) or n_posterior < 2:
         raise StudyConfigError("evaluate.n_posterior",
                                f"must be an integer ≥ 2, got {n_posterior!r}")
     workers = data.get("workers")
@@ -168,15 +170,15 @@ def set_dotted(document: dict[str, Any], key: str, value: Any) -> None:
 
 
 def load(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> StudyConfig:
-    """A validated study config with dotted `overrides` applied."""
-    import yaml
+    """A validated study config with dotted `overrides` applied (YAML read as `datagen`
+    reads it: `5.1e5` is a number)."""
+    from datagen.config import read_yaml
 
     path = resolve_path(name_or_path)
     try:
-        document = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-    except yaml.YAMLError as error:
-        raise StudyConfigError(str(path), f"is not valid YAML ({str(error).splitlines()[0]})"
-                               ) from None
+        document = read_yaml(path.read_text(encoding="utf-8")) or {}
+    except ValueError as error:
+        raise StudyConfigError(str(path), f"is not valid YAML ({error})") from None
     if not isinstance(document, dict):
         raise StudyConfigError(str(path), "must hold a mapping of keys")
     for key, value in (overrides or {}).items():
