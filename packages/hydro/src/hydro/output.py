@@ -123,27 +123,32 @@ def build_dataset(scene: Scene, snapshots: Sequence[Snapshot], attrs: dict[str, 
         },
         attrs=attrs,
     )
+    meta = {**_FIELD_META, **_HISTORY_META}
+    variables = {}
     for name, (dims, values) in data.items():
-        ds[name] = xr.Variable(dims, np.ascontiguousarray(values))
-    for name, (units, long_name) in {**_FIELD_META, **_HISTORY_META}.items():
-        if name in ds:
-            ds[name].attrs.update(units=units, long_name=long_name)
+        units_name = meta.get(name)
+        attrs_of = {"units": units_name[0], "long_name": units_name[1]} if units_name else {}
+        variables[name] = xr.Variable(dims, np.ascontiguousarray(values), attrs=attrs_of)
     if gauges is not None:
-        _add_gauges(ds, gauges)
+        variables.update(_gauge_variables(gauges))
+    ds.update(variables)  # one merge for all variables (one per variable costs ~1 ms each)
     ds["time"].attrs.update(units="s", long_name="simulated time")
     ds["z"].attrs.update(units="cm", long_name="cell-centre z")
     ds["r"].attrs.update(units="cm", long_name="cell-centre r (x if planar)")
     return ds
 
 
-def _add_gauges(ds: xr.Dataset, gauges: GaugeHistory) -> None:
+def _gauge_variables(gauges: GaugeHistory) -> dict[str, xr.Variable]:
+    """The gauge histories and their `gauge_time` coordinate, as variables."""
     import xarray as xr
 
-    ds.coords["gauge_time"] = ("gauge_time", np.asarray(gauges.time))
-    ds["gauge_time"].attrs.update(units="s", long_name="simulated time of the gauge samples",
-                                  sampled_every_steps=gauges.every)
+    out = {"gauge_time": xr.Variable(
+        ("gauge_time",), np.asarray(gauges.time),
+        attrs={"units": "s", "long_name": "simulated time of the gauge samples",
+               "sampled_every_steps": gauges.every})}
     for name, (values, var_attrs) in gauges.variables.items():
-        ds[name] = xr.Variable(("gauge_time",), np.ascontiguousarray(values), attrs=var_attrs)
+        out[name] = xr.Variable(("gauge_time",), np.ascontiguousarray(values), attrs=var_attrs)
+    return out
 
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:

@@ -14,6 +14,8 @@ Convolutions are FFT products on a mirror-padded field, so no edge darkening app
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.fft as sfft
 
@@ -42,10 +44,18 @@ def draw(ranges: Ranges, rngs: dict[str, np.random.Generator]) -> Drawn:
     return drawn
 
 
-def blurred_signal(s: np.ndarray, drawn: Drawn) -> np.ndarray:
-    """φ_db * G_blur * s + κ G_s * s (each part only if its component is enabled)."""
-    if not {"source_blur", "detector_blur", "scatter"} & drawn.keys():
-        return s.copy()
+def _blur_key(drawn: Drawn) -> tuple:
+    """The drawn blur and scatter parameters, hashable (the response depends on nothing else)."""
+    return tuple((c, tuple(sorted(drawn[c].items())))
+                 for c in ("source_blur", "detector_blur", "scatter") if c in drawn)
+
+
+@lru_cache(maxsize=8)
+def _response(key: tuple) -> tuple[int, tuple[int, int], np.ndarray]:
+    """(pad, padded shape, read-only transfer function) for the blur parameters `key` and the
+    image shape stored last in it; cached, since every frame of a sample shares them."""
+    drawn = {c: dict(items) for c, items in key[:-1]}
+    image_shape = key[-1]
     source = scatter = None
     reach_blur = reach_scatter = 0  # half-widths in pixels; the two blurs compose
     if "source_blur" in drawn:
@@ -58,7 +68,7 @@ def blurred_signal(s: np.ndarray, drawn: Drawn) -> np.ndarray:
         scatter = kernels.gaussian(drawn["scatter"]["sigma"], drawn["scatter"]["sigma"])
         reach_scatter = kernels.half_width(scatter)
     pad = max(reach_blur, reach_scatter)
-    shape = kernels.padded_shape(s.shape, pad)
+    shape = kernels.padded_shape(image_shape, pad)
     response: np.ndarray | float = 1.0
     if source is not None:
         response = kernels.transfer(source, shape)
@@ -67,6 +77,16 @@ def blurred_signal(s: np.ndarray, drawn: Drawn) -> np.ndarray:
         response = response * kernels.detector_transfer(p["tail_weight"], p["tail_scale"], shape)
     if scatter is not None:
         response = response + drawn["scatter"]["kappa"] * kernels.transfer(scatter, shape)
+    response = np.asarray(response)
+    response.setflags(write=False)
+    return pad, shape, response
+
+
+def blurred_signal(s: np.ndarray, drawn: Drawn) -> np.ndarray:
+    """φ_db * G_blur * s + κ G_s * s (each part only if its component is enabled)."""
+    if not {"source_blur", "detector_blur", "scatter"} & drawn.keys():
+        return s.copy()
+    pad, shape, response = _response((*_blur_key(drawn), tuple(s.shape)))
     spectrum = sfft.rfft2(kernels.pad_symmetric(s, pad, shape), workers=1) * response
     return kernels.crop(sfft.irfft2(spectrum, s=shape, workers=1), pad, s.shape)
 
