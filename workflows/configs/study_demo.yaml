@@ -12,7 +12,7 @@ dataset:
     split: {train: 0.75, validation: 0.10, test: 0.15}   # 150 test cases
     scene.nr: 8
     scene.nz: 61
-    scene.times: series        # the paper's 0, 2, ..., 12 µs (for the time-series input)
+    scene.times: [4.0e-6, 8.0e-6, 12.0e-6]   # a short time series (the paper's has 0, 2, ..., 12 µs)
   workers: null                # every core
 train:
   experiments: [d2p_low, d2p_medium, d2p_high, d2p_high_time_series, d2p_high_medium,
@@ -22,7 +22,7 @@ train:
     model.init_args.lr: 1.0e-3 # held in memory), a cosine decay for a fixed-length run
     model.init_args.lr_schedule: cosine
     data.num_workers: 0
-    data.batch_size: 32
+    data.batch_size: 64
     trainer.enable_progress_bar: true
 evaluate:
   n_posterior: 500
@@ -38,6 +38,9 @@ report:
       fronts span a few cells, so parameters that move them by less than a cell (cs, s, n, pe)
       are barely visible"
     - "1,000 vectors (750 for training) and 60 epochs instead of 10,000 and up to 2,000"
+    - "the time-series input has three frames (4, 8, 12 µs) instead of the paper's seven
+      (0, 2, …, 12 µs): the radiographs of every stored frame are made for every sample, and
+      seven frames cost the demo minutes it does not have"
     - "the encoder is two blocks deep on 8 × 61 inputs (the depth rule of
       r2pvae.models.blocks.auto_depth; five at 64 × 488)"
     - "noisy radiographs: at 8 × 61 the in-population noise model's per-image background and
