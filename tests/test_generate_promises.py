@@ -22,7 +22,7 @@ sys.path.insert(0, str(WORKFLOWS))
 
 from datagen import store  # noqa: E402
 from datagen.check import check  # noqa: E402
-from datagen.config import ConfigError, load_config  # noqa: E402
+from datagen.config import ConfigError, load_config, parse_overrides  # noqa: E402
 from datagen.generate import generate  # noqa: E402
 
 SETTINGS = {"name": "promises", "n_samples": 4, "seed": 3, "shard_size": 2,
@@ -185,13 +185,13 @@ def test_two_runs_started_together_leave_one_sound_dataset(config_file, tmp_path
     ("5.1e5", 5.1e5), ("5.1e+5", 5.1e5), ("1e-6", 1e-6), ("12", 12), ("-3.5E2", -350.0),
 ])
 def test_numbers_in_overrides_read_as_written(value, expected):
-    overrides = _cli_module().parse_overrides([f"sampling.box.ce={value}"])
+    overrides = parse_overrides([f"sampling.box.ce={value}"])
     assert overrides["sampling.box.ce"] == expected
     assert type(overrides["sampling.box.ce"]) is type(expected)
 
 
 def test_a_box_override_in_e_notation_is_accepted():
-    config = load_config("demo", _cli_module().parse_overrides(["sampling.box.ce=[5.1e5, 5.2e5]"]))
+    config = load_config("demo", parse_overrides(["sampling.box.ce=[5.1e5, 5.2e5]"]))
     assert config.box["ce"] == (5.1e5, 5.2e5)
 
 
@@ -212,14 +212,3 @@ def test_a_yaml_syntax_error_names_the_file_on_one_line(tmp_path):
     assert not (tmp_path / "d").exists()
 
 
-def _cli_module():
-    import importlib.util
-    import os
-
-    saved = os.environ.copy()
-    spec = importlib.util.spec_from_file_location("generate_cli", WORKFLOWS / "generate.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    os.environ.clear()
-    os.environ.update(saved)
-    return module

@@ -66,12 +66,13 @@ def main() -> None:
         scene = gen["dataset"]["scene"]
         evals = {p.parent.name: json.loads(p.read_text())
                  for p in sorted((out / "evaluate").glob("*/metrics.json"))}
-    what = f"`study.py` on `{args.study}`" if args.study else (
+    what = f"reading the finished study `{args.study}`" if args.study else (
         f"a small study through `study.py run study {' '.join(SMALL)}` ({wall:.0f} s wall)")
     print("## Study pipeline: cost of each stage\n")
+    before = "" if args.study else f"{load:.2f} before it ran, "
     print(f"Measured by {what}; grid {scene['nr']} × {scene['nz']}, speeds "
           f"{', '.join(scene['velocities'])}, {gen['n_stored']} samples; 1-minute load "
-          f"{load:.2f} before it ran, {gen['load_1min']} when generation finished.\n")
+          f"{before}{gen['load_1min']} when generation finished.\n")
     print("| stage | measure | value |")
     print("|---|---|---|")
     print(f"| generate | CPU s per sample (3 speeds, all processes) | "

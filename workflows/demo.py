@@ -1,4 +1,4 @@
-"""Main job (README's first command): the most complete real pipeline the project runs today.
+"""The paper's flyer-plate scene alone (`nox -s flyer`; the main job is `study.py`'s demo).
 
 1. Load and validate the paper's flyer-plate scene at its three impact speeds; planar impedance
    match of the steel flyer on the porous aluminium (P–α Hugoniot) → `impedance_match.png/.md`.
@@ -102,7 +102,7 @@ def radiography_step(out: Path, hydro_file: Path, label: str) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--out", default="out/demo", help="output folder")
+    parser.add_argument("--out", default="out/flyer", help="output folder")
     parser.add_argument("--nr", type=int, default=64, help="radial cells (paper: 64)")
     parser.add_argument("--nz", type=int, default=488, help="axial cells (paper: 488)")
     args = parser.parse_args()
