@@ -20,19 +20,15 @@ from .train_stage import checkpoint
 
 def evaluate_experiment(config: StudyConfig, out: Path, experiment: str) -> dict[str, Any]:
     """Metrics and figures of one experiment; returns its metrics with timings added."""
-    import torch
-
     from r2pvae.evaluate import evaluate
     from r2pvae.inference import Posterior
     from r2pvae.io import read_inputs
 
-    torch.set_num_threads(max(1, torch.get_num_threads()))
     post = Posterior.from_checkpoint(checkpoint(out, experiment))
     x, truth = read_inputs([str(shard_dir(out))], post.observable, post.data.get("times"),
                            "test", post.data.get("velocities"))
-    if truth is None or truth.shape[0] < 2:
-        raise ValueError(f"evaluate: the test split holds {0 if truth is None else len(truth)} "
-                         "cases; Pearson r needs at least 2")
+    if truth is None:
+        raise ValueError(f"evaluate: no true parameters in {shard_dir(out)}")
     start = time.perf_counter()
     target = out / "evaluate" / experiment
     result = evaluate(post, x, truth, target, config.evaluate.n_posterior, config.evaluate.seed)

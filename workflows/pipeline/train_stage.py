@@ -85,10 +85,12 @@ def run_experiment(config: StudyConfig, out: Path, experiment: str, digest: str,
     subprocess.run(fit_command(config, out, experiment), check=True)
     wall = time.perf_counter() - start
     ckpt = checkpoint(out, experiment)
+    epochs = _epochs(run_dir)
     return manifest.write(out, key, digest, outputs=[str(ckpt.relative_to(out))], wall_s=wall,
                           extra={"experiment": experiment, "checkpoint": str(ckpt.relative_to(out)),
-                                 "epochs": _epochs(run_dir), "n_train": n_train,
-                                 "train_samples_per_s": _samples_per_s(run_dir, n_train, wall)})
+                                 "epochs": epochs, "n_train": n_train,
+                                 "train_samples_per_s": _samples_per_s(run_dir, epochs,
+                                                                       n_train, wall)})
 
 
 def _metrics_rows(run_dir: Path) -> list[dict[str, str]]:
@@ -106,10 +108,10 @@ def _epochs(run_dir: Path) -> int:
     return max(epochs) + 1 if epochs else 0
 
 
-def _samples_per_s(run_dir: Path, n_train: int, wall: float) -> dict[str, float | None]:
+def _samples_per_s(run_dir: Path, epochs: int, n_train: int, wall: float
+                   ) -> dict[str, float | None]:
     """Training samples per second: of the training epochs alone (`ThroughputLog`), and of
     the whole fit (process start-up, data loading, validation included)."""
-    epochs = _epochs(run_dir)
     path = run_dir / "logs" / "run" / "throughput.json"
     loop = json.loads(path.read_text())["samples_per_s"] if path.is_file() else None
     whole = round(n_train * epochs / wall, 1) if epochs and wall > 0 else None

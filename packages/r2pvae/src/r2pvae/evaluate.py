@@ -34,6 +34,8 @@ def evaluate(post: Posterior, x, truth: np.ndarray, out_dir: str | os.PathLike |
     ``metrics.json``, ``parity.png``, ``calibration.png``, ``sbc_ranks.png`` and
     ``posterior_median_case.png`` (the case of median z-scored L2 error, as in the paper).
     """
+    if truth.shape[0] < 2:
+        raise ValueError(f"evaluate: {truth.shape[0]} case(s); Pearson r needs at least 2")
     samples = post.sample(x, n, seed)
     mean = samples.mean(1)
     per, overall = coverage(samples, truth, DEFAULT_LEVELS)
