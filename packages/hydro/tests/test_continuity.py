@@ -141,8 +141,13 @@ def test_a_slow_receding_boundary_node_is_a_partial_free_surface():
     for u, weight in ((-1e-11, 0.0), (1e-11, 1e-9), (0.5 * free_surface.U_FREE, 0.5),
                       (10.0, 1.0)):
         vel_r[k, NG] = u  # the r_min side: inward is +r
-        free_surface.receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz)
+        free_surface.receding_nodes(vel_r, vel_z, density, volume, bc, np.zeros(4), free, nr,
+                                    nz)
         assert free[k, NG] == pytest.approx(weight, rel=1e-12, abs=1e-300)
+        # a `free` side (vacuum beyond): a free surface whatever the direction
+        free_surface.receding_nodes(vel_r, vel_z, density, volume, bc, np.ones(4), free, nr,
+                                    nz)
+        assert free[k, NG] == 1.0
 
 
 def test_the_flat_part_rule_is_continuous_below_alpha0():

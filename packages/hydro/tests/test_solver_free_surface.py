@@ -25,7 +25,7 @@ U0 = 2.0e4
 END = 6.0e-7  # s: the rarefaction head (c + u0 ≈ 4.8e5 cm/s) at z ≈ 0.3 cm
 
 
-def _scene(velocity_z: float, cfl: float = 0.5):
+def _scene(velocity_z: float, cfl: float = 0.5, z_min: str = "outflow"):
     return scene_from_document({
         "name": "receding_slab",
         "grid": {"nr": 3, "nz": 100, "r": [0.0, 0.03], "z": [0.0, 1.0], "geometry": "planar"},
@@ -33,7 +33,7 @@ def _scene(velocity_z: float, cfl: float = 0.5):
         "materials": {"steel": {"eos": STEEL}},
         "regions": [{"name": "slab", "material": "steel", "r": [0.0, 0.03], "z": [0.0, 0.7],
                      "pressure": P0, "velocity_z": velocity_z}],
-        "boundaries": {"r_min": "reflect", "r_max": "reflect", "z_min": "outflow",
+        "boundaries": {"r_min": "reflect", "r_max": "reflect", "z_min": z_min,
                        "z_max": "outflow"},
         "output": {"fields": ["density", "partial_density", "pressure", "velocity_z"]},
     })
@@ -63,3 +63,23 @@ def test_outward_flow_keeps_the_transmissive_side():
     z = ds.z.values
     near = (z > 0.02) & (z < 0.2)
     np.testing.assert_allclose(ds.pressure.values[-1, near, 1], P0, rtol=0.01)
+
+
+@pytest.mark.parametrize("velocity_z", [U0, -U0])
+def test_a_free_side_is_a_free_surface_whichever_way_the_material_moves(velocity_z):
+    """A `free` side has vacuum beyond it: moving toward it as well as away, the slab releases
+    from it, to P ≈ 0 with its velocity changed by P0/(ρ0 c0) away from the slab's interior
+    (the bounds of the receding test above), where an outflow side held P0 (the test above)."""
+    ds = run(_scene(velocity_z, z_min="free"))
+    z = ds.z.values
+    behind = (z > 0.04) & (z < 0.15)
+    pressure = ds.pressure.values[-1, behind, 1]
+    velocity = ds.velocity_z.values[-1, behind, 1]
+    impedance = STEEL["rho0"] * STEEL["cs"]
+    assert np.abs(pressure).max() <= 0.02 * P0
+    np.testing.assert_allclose(velocity_z - velocity, P0 / impedance, rtol=0.03)
+    # between the two heads: from the side at c + u0 (lab), from the top face at 0.7 at c − u0
+    head_bottom, head_top = (STEEL["cs"] + velocity_z) * END, 0.7 - (STEEL["cs"] - velocity_z) * END
+    ahead = (z > head_bottom + 0.04) & (z < head_top - 0.04)  # the heads spread ~3 cells
+    assert ahead.sum() >= 3
+    np.testing.assert_allclose(ds.pressure.values[-1, ahead, 1], P0, rtol=0.01)

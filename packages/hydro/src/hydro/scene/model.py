@@ -10,10 +10,10 @@ import numpy as np
 from hydro.materials import Material
 
 Geometry = Literal["cylindrical", "planar"]
-BoundaryKind = Literal["axis", "reflect", "outflow", "inflow"]
+BoundaryKind = Literal["axis", "reflect", "outflow", "free", "inflow"]
 
 BOUNDARY_SIDES = ("r_min", "r_max", "z_min", "z_max")
-BOUNDARY_KINDS = ("axis", "reflect", "outflow", "inflow")
+BOUNDARY_KINDS = ("axis", "reflect", "outflow", "free", "inflow")
 OPTIONAL_FIELDS = (
     "volume_fraction",
     "pressure",

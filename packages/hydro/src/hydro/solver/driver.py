@@ -36,7 +36,10 @@ from hydro.solver.state import State, allocate
 from hydro.solver.timestep import cell_times
 from hydro.solver.viscosity import directional_viscosity
 
-_BC_IDS = {"reflect": L.REFLECT, "outflow": L.OUTFLOW, "axis": L.AXIS, "inflow": L.INFLOW}
+#: a `free` side is an outflow side (ghost copies, void inflow) whose boundary nodes are
+#: always free surfaces (`free_surface`): `vacuum` marks it
+_BC_IDS = {"reflect": L.REFLECT, "outflow": L.OUTFLOW, "free": L.OUTFLOW, "axis": L.AXIS,
+           "inflow": L.INFLOW}
 
 
 @dataclass
@@ -67,6 +70,9 @@ class Simulation:
         b = scene.boundaries
         self.bc = np.array([_BC_IDS[s.kind] for s in (b.r_min, b.r_max, b.z_min, b.z_max)],
                            dtype=np.int64)
+        #: 1 on the sides of kind `free` (vacuum beyond, `free_surface`), 0 elsewhere
+        self.vacuum = np.array([float(s.kind == "free") for s in (b.r_min, b.r_max, b.z_min,
+                                                                   b.z_max)])
         self.cfl = scene.time.cfl
         #: factor on the remap's limited slopes: 1.0 van Leer, 0.0 donor cell (`[solver]`)
         self.slope = scene.solver.slope_factor

@@ -62,33 +62,42 @@ def _interior_mass(density, volume, k, j, nr, nz):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _side_node(free, k, j, kind, u_normal, into, density, volume, nr, nz):
+def _side_node(free, k, j, kind, vacuum, u_normal, into, density, volume, nr, nz):
     """Weight free[k, j] in [0, 1] of boundary node (k, j) of a side of kind `kind`: outflow,
     carrying mass, and its normal velocity `u_normal` into the grid (`into` = +1 on the low
-    sides, −1 on the high ones) as a fraction of `U_FREE` (module doc); 0 otherwise. Returns 1
-    if the weight is positive."""
+    sides, −1 on the high ones) as a fraction of `U_FREE` (module doc); 1 on a `free` side
+    (`vacuum` = 1) whatever the direction; 0 otherwise. Returns 1 if the weight is positive."""
     free[k, j] = 0.0
-    if kind == OUTFLOW and into * u_normal > 0.0 \
-            and _interior_mass(density, volume, k, j, nr, nz) > 0.0:
+    if kind != OUTFLOW or not _interior_mass(density, volume, k, j, nr, nz) > 0.0:
+        return 0
+    if vacuum > 0.0:
+        free[k, j] = 1.0
+        return 1
+    if into * u_normal > 0.0:
         free[k, j] = min(into * u_normal / U_FREE, 1.0)
         return 1
     return 0
 
 
 @njit(cache=True, error_model="numpy")
-def receding_nodes(vel_r, vel_z, density, volume, bc, free, nr, nz):
+def receding_nodes(vel_r, vel_z, density, volume, bc, vacuum, free, nr, nz):
     """free[k, j] > 0 (up to 1, `_side_node`) on the outflow sides' boundary nodes (corners
     excepted) whose velocity points into the grid and that carry mass, 0 on the other boundary
     nodes; returns how many are marked. `vel_r`, `vel_z` (cm/s) the start-of-step node
-    velocities, `density` (g/cm³) the cells'."""
+    velocities, `density` (g/cm³) the cells', `vacuum[side]` 1 on the `free` sides, whose
+    nodes carrying mass are all marked 1."""
     count = 0
     j0, j1, k0, k1 = NG, NG + nr, NG, NG + nz
     for k in range(k0 + 1, k1):
-        count += _side_node(free, k, j0, bc[R_MIN], vel_r[k, j0], 1.0, density, volume, nr, nz)
-        count += _side_node(free, k, j1, bc[R_MAX], vel_r[k, j1], -1.0, density, volume, nr, nz)
+        count += _side_node(free, k, j0, bc[R_MIN], vacuum[R_MIN], vel_r[k, j0], 1.0, density,
+                            volume, nr, nz)
+        count += _side_node(free, k, j1, bc[R_MAX], vacuum[R_MAX], vel_r[k, j1], -1.0, density,
+                            volume, nr, nz)
     for j in range(j0 + 1, j1):
-        count += _side_node(free, k0, j, bc[Z_MIN], vel_z[k0, j], 1.0, density, volume, nr, nz)
-        count += _side_node(free, k1, j, bc[Z_MAX], vel_z[k1, j], -1.0, density, volume, nr, nz)
+        count += _side_node(free, k0, j, bc[Z_MIN], vacuum[Z_MIN], vel_z[k0, j], 1.0, density,
+                            volume, nr, nz)
+        count += _side_node(free, k1, j, bc[Z_MAX], vacuum[Z_MAX], vel_z[k1, j], -1.0, density,
+                            volume, nr, nz)
     return count
 
 

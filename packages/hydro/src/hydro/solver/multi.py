@@ -179,8 +179,8 @@ class MultiMaterialSimulation(Simulation):
         dt, dt_allowed = self._timestep(t_target)
         for i in self.porous:
             ms.pres_old[i][:] = ms.mat_pressure[i]  # P^n, consistent with α^n (`_check`)
-        free = receding_nodes(s.vel_r0, s.vel_z0, s.density0, m.volume, bc, self.free_nodes,
-                              nr, nz)
+        free = receding_nodes(s.vel_r0, s.vel_z0, s.density0, m.volume, bc, self.vacuum,
+                              self.free_nodes, nr, nz)
         classify(ms.frac0, n, ms.owner)
         work = (ms.owner, ms.change, ms.strain_r, ms.strain_z)
         pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,

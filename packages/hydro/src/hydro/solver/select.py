@@ -26,6 +26,9 @@ def needs_multi_material(scene: Scene) -> bool:
     used = {region.material for region in scene.regions}
     if len(used) > 1 or any(scene.materials[name].porosity is not None for name in used):
         return True
+    sides = scene.boundaries
+    if any(side.kind == "free" for side in (sides.r_min, sides.r_max, sides.z_min, sides.z_max)):
+        return True  # void comes in where the material recedes from a free side
     if any(scene.materials[name].strength is not None for name in used):
         return True  # the deviatoric stress lives beside the per-material state (`strength`)
     limits = [scene.materials[name].tension_limit for name in used]
@@ -43,7 +46,7 @@ def check_multi_material(scene: Scene) -> None:
             raise UnsupportedSceneError("inflow boundary with several materials or void",
                                         f"boundaries.{side}")
         across = scene.grid.nr if side.startswith("r") else scene.grid.nz
-        if kind == "outflow" and across < 2:
+        if kind in ("outflow", "free") and across < 2:
             raise SceneError(f"boundaries.{side}", kind,
                              f"needs at least 2 cells across the grid (grid.n{side[0]} = 1)")
 
