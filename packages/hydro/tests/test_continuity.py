@@ -54,22 +54,34 @@ def test_the_flyer_plate_column_is_continuous_to_12_us(velocity):
     _assert_continuous(result, f"column {velocity}")
 
 
-def test_the_flyer_plate_16x122_is_continuous_at_4_us():
+def test_the_flyer_plate_16x122_is_continuous_at_4_and_8_us():
     """The flyer plate at 16 × 122, all three speeds, each of the nine aluminium parameters,
-    to the first output time (4 µs): within the bounds and linear (before: 0.03 g/cm³ RMS for
-    gamma0 at the high speed, the PLIC, porous sound-speed and free-surface rules flipping
-    on round-off)."""
+    at 4 and 8 µs: within the bounds and linear (before: 0.03 g/cm³ RMS for gamma0 at the high
+    speed at 4 µs, the PLIC, porous sound-speed and free-surface rules flipping on round-off;
+    at 8 µs 12 of the 27 cases, the outflow side's free-surface blend at the case wall and the
+    pure/mixed switch of the remap's face values flipping)."""
     for velocity in ("low", "medium", "high"):
         scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": 16, "grid.nz": 122})
         for parameter in inferred_parameters():
-            result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6), times=[4e-6])
+            result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6), times=[4e-6, 8e-6])
             _assert_continuous(result, f"flyer {velocity} {parameter}")
 
 
+@pytest.mark.parametrize("parameter", ["gamma0", "ps"])
+def test_the_flyer_plate_16x122_at_the_high_speed_is_continuous_to_12_us(parameter):
+    """The paper's high speed to the end time (0 of 27 cases within the bar at 12 µs before
+    the case's outer faces became `free` sides)."""
+    scene = load_scene("flyer_plate", {**overrides("high"), "grid.nr": 16, "grid.nz": 122})
+    result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6), times=[4e-6, 8e-6, 12e-6])
+    _assert_continuous(result, f"flyer high {parameter}")
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(reason="issue 18 open: later flips (after ~5 µs at 16 x 122) not yet "
-                          "found; see docs/solver.md 'Continuity'", strict=False)
-@pytest.mark.parametrize("velocity", ["low", "medium", "high"])
+@pytest.mark.xfail(reason="issue 18 open: at low and medium speed the response at 12 µs is "
+                          "within the RMS and cell bounds but not linear (ratio 4-60): round-off "
+                          "growing in the porous sample next to the case wall; see "
+                          "docs/solver.md 'Continuity'", strict=False)
+@pytest.mark.parametrize("velocity", ["low", "medium"])
 @pytest.mark.parametrize("parameter", ["gamma0", "ps"])
 def test_the_flyer_plate_16x122_is_continuous_at_every_output(velocity, parameter):
     """The acceptance check: 4, 8 and 12 µs."""
@@ -183,3 +195,26 @@ def test_the_porous_piston_no_longer_amplifies_a_1e_15_change():
     scene = load_scene("porous_piston", {"grid.nz": 400})
     result = sensitivity(scene, "gamma0", rel_steps=(1e-15,), times=[2.5e-6], cell_threshold=1e-9)
     assert result.rms[0, 0] < 2e-7
+
+
+def test_a_nearly_pure_stencil_blends_the_van_leer_face_value_in():
+    """The remap's face value of a material whose upwind neighbour holds 1e-11 of void (a
+    'mixed' cell to `interface.classify`) is the pure run's van Leer value to round-off, and
+    the slope fades out linearly over PURE_BLEND (before: donor cell as soon as the neighbour
+    counted as mixed, a jump of the whole slope term)."""
+    from hydro.solver import mixed_remap
+
+    pure_flux = mixed_remap._pure_flux.py_func
+    blend = mixed_remap.PURE_BLEND
+    r_u, r_d, r_w, e_u, e_d, e_w = 2.0, 2.5, 2.6, 1e10, 1.2e10, 1.3e10
+    flux, vol = 0.1, 1.0
+
+    def mass(f_u):
+        return pure_flux(flux, 0, 0, f_u, 1.0, 1.0, r_u, r_d, r_w, e_u, e_d, e_w, vol, 1.0)[1]
+
+    full, donor = mass(1.0), flux * r_d
+    assert full - donor > 1e-3  # the slope term is real here
+    assert mass(1.0 - 1e-11) == pytest.approx(full, rel=1e-9)
+    assert mass(1.0 - 1.5 * blend) == pytest.approx(0.5 * (full + donor), rel=1e-9)
+    assert mass(1.0 - 2.0 * blend) == pytest.approx(donor, rel=1e-12)
+    assert mixed_remap.purity_weight(0.5, 1.0, 1.0) == 0.0

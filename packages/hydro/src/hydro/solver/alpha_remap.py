@@ -8,9 +8,10 @@ face and the cell's new α is its α-mass after the fluxes over its new mass:
 
 The face α-mass A is the face's material volume times the solid density at the face — the
 same van Leer face value (`remap.van_leer`, the limiter and swept-fraction factor of the
-density) applied to ρ_s = αρ where the donor and both its neighbours along the sweep are all
-of the material (`interface.classify`), and mass flux × donor α elsewhere (mixed donors, a
-pure donor next to another phase). Why ρ_s and not α: P = P̄(ρ_s, E)/α depends on ρ_s through
+density) applied to ρ_s = αρ, its slope weighted by how nearly the material fills the donor
+and both its neighbours along the sweep (`mixed_remap.purity_weight`, as for the density),
+and mass flux × donor α where that weight is 0 (genuinely mixed cells). Why ρ_s and not α:
+P = P̄(ρ_s, E)/α depends on ρ_s through
 the solid's modulus K0 = ρ0 cs², 16× the porous modulus ρ ce² of the aluminium's ce = 1.5e5
 cm/s; with α by donor cell and ρ by van Leer, each sweep put a round-off-sized mismatch into ρ_s
 that the stiff solid turned into pressure, and the noise grew ahead of the precursor (to
@@ -27,22 +28,25 @@ mass but not its α-mass; the clip bounds that round-off-sized error.
 from numba import njit
 
 from hydro.solver.layout import NG
+from hydro.solver.mixed_remap import purity_weight
 from hydro.solver.remap import van_leer
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _face(f, vol_m, mass_m, m, own_u, own_d, own_w, a_u, a_d, a_w, r_u, r_d, r_w, pre_d,
-          slope):
-    """α-mass (g) through one face: van Leer ρ_s (pure run of m) or mass flux × donor α."""
-    if own_u == m and own_d == m and own_w == m:
+def _face(f, vol_m, mass_m, f_u, f_d, f_w, a_u, a_d, a_w, r_u, r_d, r_w, pre_d, slope):
+    """α-mass (g) through one face: ρ_s with the van Leer slope weighted as the density's
+    (`mixed_remap.purity_weight` of the material's fractions f_u, f_d, f_w), or, where that
+    weight is 0, mass flux × donor α."""
+    w = purity_weight(f_u, f_d, f_w)
+    if w > 0.0:
         s_u, s_d, s_w = a_u * r_u, a_d * r_d, a_w * r_w
         sigma = abs(f) / pre_d
-        return vol_m * (s_d + 0.5 * slope * (1.0 - sigma) * van_leer(s_d - s_u, s_w - s_d))
+        return vol_m * (s_d + 0.5 * slope * w * (1.0 - sigma) * van_leer(s_d - s_u, s_w - s_d))
     return mass_m * a_d
 
 
 @njit(cache=True, error_model="numpy")
-def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, owner, pre_vol, m, aflux, nr, nz,
+def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, frac, pre_vol, aflux, nr, nz,
                    slope=1.0):
     """α-mass (g) of material m through the r-faces of the interior rows (module doc)."""
     for i_k in range(nz):
@@ -51,19 +55,19 @@ def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, owner, pre_vol, m, aflu
             j = NG + i_j
             f = vol_flux_r[k, j]
             if f > 0.0:
-                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k, j - 2],
-                                    owner[k, j - 1], owner[k, j], alpha[k, j - 2],
+                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], frac[k, j - 2],
+                                    frac[k, j - 1], frac[k, j], alpha[k, j - 2],
                                     alpha[k, j - 1], alpha[k, j], rho[k, j - 2], rho[k, j - 1],
                                     rho[k, j], pre_vol[k, j - 1], slope)
             else:
-                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k, j + 1],
-                                    owner[k, j], owner[k, j - 1], alpha[k, j + 1], alpha[k, j],
+                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], frac[k, j + 1],
+                                    frac[k, j], frac[k, j - 1], alpha[k, j + 1], alpha[k, j],
                                     alpha[k, j - 1], rho[k, j + 1], rho[k, j], rho[k, j - 1],
                                     pre_vol[k, j], slope)
 
 
 @njit(cache=True, error_model="numpy")
-def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, owner, pre_vol, m, aflux, nr, nz,
+def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, frac, pre_vol, aflux, nr, nz,
                    slope=1.0):
     """As `alpha_fluxes_r` through the z-faces of the interior columns."""
     for i_k in range(nz + 1):
@@ -72,13 +76,13 @@ def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, owner, pre_vol, m, aflu
             j = NG + i_j
             f = vol_flux_z[k, j]
             if f > 0.0:
-                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k - 2, j],
-                                    owner[k - 1, j], owner[k, j], alpha[k - 2, j],
+                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], frac[k - 2, j],
+                                    frac[k - 1, j], frac[k, j], alpha[k - 2, j],
                                     alpha[k - 1, j], alpha[k, j], rho[k - 2, j], rho[k - 1, j],
                                     rho[k, j], pre_vol[k - 1, j], slope)
             else:
-                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], m, owner[k + 1, j],
-                                    owner[k, j], owner[k - 1, j], alpha[k + 1, j], alpha[k, j],
+                aflux[k, j] = _face(f, vflux[k, j], mflux[k, j], frac[k + 1, j],
+                                    frac[k, j], frac[k - 1, j], alpha[k + 1, j], alpha[k, j],
                                     alpha[k - 1, j], rho[k + 1, j], rho[k, j], rho[k - 1, j],
                                     pre_vol[k, j], slope)
 

@@ -8,9 +8,13 @@ the phases in proportion to what they still have in the donor beyond the slab (f
 so that Σφ = 1 and no phase leaves more than it has (0 ≤ σ φ_p ≤ f_p). A pure donor
 (`interface.classify`) skips all that and sends only its material. Material m then moves
 the volume F φ_m, the mass F φ_m ρ_m and the energy (mass) E_m of the donor. Where the donor
-and its two neighbours along the sweep are all of material m the single-material van Leer
-face values are used instead (`remap._face_fluxes`), so pure regions keep second order; in
-mixed cells the donor values keep each material's density and energy bounded. `slope` (0 for
+and its two neighbours along the sweep are all (nearly) of material m, the single-material
+van Leer face values are used (`remap._face_fluxes`), so pure regions keep second order; in
+mixed cells the donor values keep each material's density and energy bounded. Between the
+two the slope is weighted by `purity_weight` (1 where the stencil's least fraction of m is
+≥ 1 − `PURE_BLEND`, 0 below 1 − 2 `PURE_BLEND`), the same in the pure pass and the PLIC
+path, so a trace crossing the classification's 1e-12 changes the face value by round-off
+instead of by the whole slope term (issue 18; docs/solver.md "Continuity"). `slope` (0 for
 `[solver] remap_order = 1`, `remap` module doc) turns the pure-run slopes off too.
 
 Mass and energy fluxes are face-based, so each material's mass is conserved to round-off.
@@ -31,9 +35,23 @@ from hydro.solver.remap import _face_fluxes
 #: A material volume below this fraction of its cell is a residue (of emptying it, or a trace a
 #: pure neighbour's flux cannot carry away): it is merged into the cell's largest material.
 FRAC_DROP = 1.0e-12
+#: Width of the blend of the van Leer slope into the face values of a nearly pure stencil: the
+#: slope's weight rises from 0 where the least of the stencil's three fractions of the material
+#: is 1 − 2 `PURE_BLEND` to 1 at 1 − `PURE_BLEND` (module doc). Wide against round-off of the
+#: fractions (1e-16 moves the weight by 1e-10), narrow against any real mixed cell.
+PURE_BLEND = 1.0e-6
 #: Thinnest slab (fraction of the cell) used for the PLIC shares; thinner fluxes (round-off
 #: velocities) take the shares of this slab, so the slab area never divides zero by zero.
 SIGMA_MIN = 1.0e-10
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def purity_weight(f_u, f_d, f_w):
+    """Weight (0…1) of the van Leer slope in the face value of a material whose fractions in
+    the upwind, donor and downwind cells are `f_u`, `f_d`, `f_w` (`PURE_BLEND`): 1 for a
+    run of cells the material fills, 0 where any of them is genuinely mixed, linear between."""
+    lowest = min(f_u, f_d, f_w)
+    return min(max((lowest - (1.0 - 2.0 * PURE_BLEND)) / PURE_BLEND, 0.0), 1.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -61,43 +79,52 @@ def _shares(frac, la, lb, ld, nphase, k, j, x0, x1, y0, y1, sigma, phi):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _face(flux, frac, rho, ener, pre_vol, la, lb, ld, owner, n, ku, ju, kd, jd, kw, jw, x0,
-          x1, y0, y1, sigma, phi, vflux, mflux, eflux, kf, jf):
+          x1, y0, y1, sigma, phi, vflux, mflux, eflux, kf, jf, slope):
     """Per-material volume, mass and energy through face (kf, jf) from the mixed donor
-    (kd, jd): PLIC shares, donor-cell density and energy."""
+    (kd, jd): PLIC shares; donor-cell density and energy, with the van Leer slope blended in
+    for a material that nearly fills upwind (ku, ju), donor and downwind (kw, jw) cells
+    (`purity_weight`), as a pure donor of it would have (`_pure_flux`)."""
     _shares(frac, la, lb, ld, n + 1, kd, jd, x0, x1, y0, y1, sigma, phi)
     for m in range(n):
         vol = flux * phi[m]
-        mass = vol * rho[m, kd, jd]
+        w = purity_weight(frac[m, ku, ju], frac[m, kd, jd], frac[m, kw, jw])
+        if w > 0.0:
+            mass, energy = _face_fluxes(vol, rho[m, ku, ju], rho[m, kd, jd], rho[m, kw, jw],
+                                        ener[m, ku, ju], ener[m, kd, jd], ener[m, kw, jw],
+                                        pre_vol[kd, jd], slope * w)
+        else:
+            mass = vol * rho[m, kd, jd]
+            energy = mass * ener[m, kd, jd]
         vflux[m, kf, jf] = vol
         mflux[m, kf, jf] = mass
-        eflux[m, kf, jf] = mass * ener[m, kd, jd]
+        eflux[m, kf, jf] = energy
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _pure_flux(f, m, o_u, o_d, o_w, r_u, r_d, r_w, e_u, e_d, e_w, vol_d, slope):
+def _pure_flux(f, m, o_d, f_u, f_d, f_w, r_u, r_d, r_w, e_u, e_d, e_w, vol_d, slope):
     """(volume, mass, energy) of material m through a face whose donor (owner o_d) it fills;
-    zeros if it does not. Van Leer face values when upwind and downwind cells are m too."""
+    zeros if it does not. Van Leer face values weighted by how nearly the material fills the
+    upwind, donor and downwind cells (`purity_weight`: 1 when all three are pure, so a pure
+    run keeps second order; donor cell next to a genuinely mixed cell)."""
     if o_d != m:
         return 0.0, 0.0, 0.0
-    if o_u == m and o_w == m:
-        mass, energy = _face_fluxes(f, r_u, r_d, r_w, e_u, e_d, e_w, vol_d, slope)
-        return f, mass, energy
-    mass = f * r_d
-    return f, mass, mass * e_d
+    mass, energy = _face_fluxes(f, r_u, r_d, r_w, e_u, e_d, e_w, vol_d,
+                                slope * purity_weight(f_u, f_d, f_w))
+    return f, mass, energy
 
 
 @njit(cache=True, error_model="numpy")
-def _pure_pass_r(vol_flux_r, r, e, pre_vol, owner, m, vf, mf, ef, nr, slope):
+def _pure_pass_r(vol_flux_r, fm, r, e, pre_vol, owner, m, vf, mf, ef, nr, slope):
     """Material m's fluxes through every r-face from pure donors (both donor choices are
     evaluated with fixed offsets and the flux sign picks one)."""
     for k in range(1, owner.shape[0] - 1):
         for i_j in range(nr + 1):
             j = NG + i_j
             f = vol_flux_r[k, j]
-            vp, mp, ep = _pure_flux(f, m, owner[k, j - 2], owner[k, j - 1], owner[k, j],
+            vp, mp, ep = _pure_flux(f, m, owner[k, j - 1], fm[k, j - 2], fm[k, j - 1], fm[k, j],
                                     r[k, j - 2], r[k, j - 1], r[k, j], e[k, j - 2],
                                     e[k, j - 1], e[k, j], pre_vol[k, j - 1], slope)
-            vn, mn, en = _pure_flux(f, m, owner[k, j + 1], owner[k, j], owner[k, j - 1],
+            vn, mn, en = _pure_flux(f, m, owner[k, j], fm[k, j + 1], fm[k, j], fm[k, j - 1],
                                     r[k, j + 1], r[k, j], r[k, j - 1], e[k, j + 1], e[k, j],
                                     e[k, j - 1], pre_vol[k, j], slope)
             pos = f > 0.0
@@ -107,16 +134,16 @@ def _pure_pass_r(vol_flux_r, r, e, pre_vol, owner, m, vf, mf, ef, nr, slope):
 
 
 @njit(cache=True, error_model="numpy")
-def _pure_pass_z(vol_flux_z, r, e, pre_vol, owner, m, vf, mf, ef, nz, slope):
+def _pure_pass_z(vol_flux_z, fm, r, e, pre_vol, owner, m, vf, mf, ef, nz, slope):
     """As `_pure_pass_r` for the z-faces."""
     for i_k in range(nz + 1):
         k = NG + i_k
         for j in range(1, owner.shape[1] - 1):
             f = vol_flux_z[k, j]
-            vp, mp, ep = _pure_flux(f, m, owner[k - 2, j], owner[k - 1, j], owner[k, j],
+            vp, mp, ep = _pure_flux(f, m, owner[k - 1, j], fm[k - 2, j], fm[k - 1, j], fm[k, j],
                                     r[k - 2, j], r[k - 1, j], r[k, j], e[k - 2, j],
                                     e[k - 1, j], e[k, j], pre_vol[k - 1, j], slope)
-            vn, mn, en = _pure_flux(f, m, owner[k + 1, j], owner[k, j], owner[k - 1, j],
+            vn, mn, en = _pure_flux(f, m, owner[k, j], fm[k + 1, j], fm[k, j], fm[k - 1, j],
                                     r[k + 1, j], r[k, j], r[k - 1, j], e[k + 1, j], e[k, j],
                                     e[k - 1, j], pre_vol[k, j], slope)
             pos = f > 0.0
@@ -141,8 +168,8 @@ def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n
     ghost rows; their sums into `mass_flux_r`, `energy_flux_r` (g, erg). Pure donors first,
     material by material; then the faces whose donor is mixed, with the PLIC shares."""
     for m in range(n):
-        _pure_pass_r(vol_flux_r, rho[m], ener[m], pre_vol, owner, m, vflux[m], mflux[m],
-                     eflux[m], nr, slope)
+        _pure_pass_r(vol_flux_r, frac[m], rho[m], ener[m], pre_vol, owner, m, vflux[m],
+                     mflux[m], eflux[m], nr, slope)
     phi = np.empty(n + 1)
     for k in range(1, frac.shape[1] - 1):
         for i_j in range(nr + 1):
@@ -151,11 +178,13 @@ def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n
             if f > 0.0 and owner[k, j - 1] == MIXED:
                 sigma = min(max(f / pre_vol[k, j - 1], SIGMA_MIN), 1.0)
                 _face(f, frac, rho, ener, pre_vol, la, lb, ld, owner, n, k, j - 2, k, j - 1,
-                      k, j, 1.0 - sigma, 1.0, 0.0, 1.0, sigma, phi, vflux, mflux, eflux, k, j)
+                      k, j, 1.0 - sigma, 1.0, 0.0, 1.0, sigma, phi, vflux, mflux, eflux, k, j,
+                      slope)
             elif f < 0.0 and owner[k, j] == MIXED:
                 sigma = min(max(-f / pre_vol[k, j], SIGMA_MIN), 1.0)
                 _face(f, frac, rho, ener, pre_vol, la, lb, ld, owner, n, k, j + 1, k, j,
-                      k, j - 1, 0.0, sigma, 0.0, 1.0, sigma, phi, vflux, mflux, eflux, k, j)
+                      k, j - 1, 0.0, sigma, 0.0, 1.0, sigma, phi, vflux, mflux, eflux, k, j,
+                      slope)
             mass_flux_r[k, j], energy_flux_r[k, j] = _sum_materials(mflux, eflux, n, k, j)
 
 
@@ -165,8 +194,8 @@ def material_fluxes_z(vol_flux_z, frac, rho, ener, pre_vol, la, lb, ld, owner, n
     """Material fluxes through the interior and boundary z-faces of every column but the
     outermost ghost columns; their sums into `mass_flux_z`, `energy_flux_z` (g, erg)."""
     for m in range(n):
-        _pure_pass_z(vol_flux_z, rho[m], ener[m], pre_vol, owner, m, vflux[m], mflux[m],
-                     eflux[m], nz, slope)
+        _pure_pass_z(vol_flux_z, frac[m], rho[m], ener[m], pre_vol, owner, m, vflux[m],
+                     mflux[m], eflux[m], nz, slope)
     phi = np.empty(n + 1)
     for i_k in range(nz + 1):
         k = NG + i_k
@@ -175,11 +204,13 @@ def material_fluxes_z(vol_flux_z, frac, rho, ener, pre_vol, la, lb, ld, owner, n
             if f > 0.0 and owner[k - 1, j] == MIXED:
                 sigma = min(max(f / pre_vol[k - 1, j], SIGMA_MIN), 1.0)
                 _face(f, frac, rho, ener, pre_vol, la, lb, ld, owner, n, k - 2, j, k - 1, j,
-                      k, j, 0.0, 1.0, 1.0 - sigma, 1.0, sigma, phi, vflux, mflux, eflux, k, j)
+                      k, j, 0.0, 1.0, 1.0 - sigma, 1.0, sigma, phi, vflux, mflux, eflux, k, j,
+                      slope)
             elif f < 0.0 and owner[k, j] == MIXED:
                 sigma = min(max(-f / pre_vol[k, j], SIGMA_MIN), 1.0)
                 _face(f, frac, rho, ener, pre_vol, la, lb, ld, owner, n, k + 1, j, k, j,
-                      k - 1, j, 0.0, 1.0, 0.0, sigma, sigma, phi, vflux, mflux, eflux, k, j)
+                      k - 1, j, 0.0, 1.0, 0.0, sigma, sigma, phi, vflux, mflux, eflux, k, j,
+                      slope)
             mass_flux_z[k, j], energy_flux_z[k, j] = _sum_materials(mflux, eflux, n, k, j)
 
 

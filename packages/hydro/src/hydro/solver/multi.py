@@ -251,9 +251,9 @@ class MultiMaterialSimulation(Simulation):
                       s.post_vol)
         self._halo_materials()
         if along_r:  # outflow sides let only void in (`void_inflow`)
-            void_ghosts_r(s.vol_flux_r, ms.frac1, n, bc, nr, nz)
+            void_ghosts_r(s.vol_flux_r, ms.frac1, n, bc, self.vacuum, nr, nz)
         else:
-            void_ghosts_z(s.vol_flux_z, ms.frac1, n, bc, nr, nz)
+            void_ghosts_z(s.vol_flux_z, ms.frac1, n, bc, self.vacuum, nr, nz)
         classify(ms.frac1, n, ms.owner)
         reconstruct(ms.frac1, n + 1, ms.owner, ms.line_a, ms.line_b, ms.line_d)
         lines = (ms.line_a, ms.line_b, ms.line_d, ms.owner)
@@ -276,8 +276,8 @@ class MultiMaterialSimulation(Simulation):
         ghost_fluxes(vol_flux, vf, mf, ef, mass_flux, energy_flux, n, bc, nr, nz)
         advected(mass_flux, energy_flux, s.vel_r1, s.vel_z1, nr, nz, self.stats.boundary)
         for i in self.porous:
-            alpha_fluxes(vol_flux, vf[i], mf[i], ms.alpha1[i], ms.rho1[i], ms.owner, s.pre_vol,
-                         i, af[i], nr, nz, self.slope)
+            alpha_fluxes(vol_flux, vf[i], mf[i], ms.alpha1[i], ms.rho1[i], ms.frac1[i],
+                         s.pre_vol, af[i], nr, nz, self.slope)
             alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, af[i], dk, dj,
                        ms.work_a[i], nr, nz)
         if self.strength is not None:

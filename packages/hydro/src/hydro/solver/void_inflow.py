@@ -8,7 +8,10 @@ into the grid (its mass grew by 44% by 12 µs at 64 × 488). Here, in every rema
 cells beyond each outflow face whose volume flux points into the grid are made all void (after
 the material halo, before the classification and the PLIC reconstruction), so that face moves
 void in — the body's surface leaves the side — and mass, energy and momentum come in nowhere.
-Faces with outward flow keep the zero-gradient ghosts, so outflow is unchanged. The
+Faces with outward flow keep the zero-gradient ghosts, so outflow is unchanged. A `free` side
+(vacuum beyond it) has void ghosts at every face, in every sweep: a sign test of the flux
+there switched the boundary cell's PLIC normal (Youngs' stencil reads the ghosts) with the
+round-off motion of the case wall's outer face (issue 18). The
 single-material path (`driver.Simulation`, no void phase) keeps the plain zero-gradient side.
 """
 
@@ -25,26 +28,27 @@ def _make_void(frac, n, k, j):
 
 
 @njit(cache=True, error_model="numpy")
-def void_ghosts_r(vol_flux_r, frac, n, bc, nr, nz):
-    """Void in the ghost cells of every interior row whose r-side outflow face has inflow."""
+def void_ghosts_r(vol_flux_r, frac, n, bc, vacuum, nr, nz):
+    """Void in the ghost cells of every interior row whose r-side outflow face has inflow, and
+    beyond every face of a `free` side (`vacuum` = 1: nothing lies beyond it)."""
     for i_k in range(nz):
         k = NG + i_k
-        if bc[R_MIN] == OUTFLOW and vol_flux_r[k, NG] > 0.0:
+        if bc[R_MIN] == OUTFLOW and (vacuum[R_MIN] > 0.0 or vol_flux_r[k, NG] > 0.0):
             for i in range(NG):
                 _make_void(frac, n, k, NG - 1 - i)
-        if bc[R_MAX] == OUTFLOW and vol_flux_r[k, NG + nr] < 0.0:
+        if bc[R_MAX] == OUTFLOW and (vacuum[R_MAX] > 0.0 or vol_flux_r[k, NG + nr] < 0.0):
             for i in range(NG):
                 _make_void(frac, n, k, NG + nr + i)
 
 
 @njit(cache=True, error_model="numpy")
-def void_ghosts_z(vol_flux_z, frac, n, bc, nr, nz):
-    """Void in the ghost cells of every interior column whose z-side outflow face has inflow."""
+def void_ghosts_z(vol_flux_z, frac, n, bc, vacuum, nr, nz):
+    """As `void_ghosts_r` for the ghost rows of the z-sides."""
     for i_j in range(nr):
         j = NG + i_j
-        if bc[Z_MIN] == OUTFLOW and vol_flux_z[NG, j] > 0.0:
+        if bc[Z_MIN] == OUTFLOW and (vacuum[Z_MIN] > 0.0 or vol_flux_z[NG, j] > 0.0):
             for i in range(NG):
                 _make_void(frac, n, NG - 1 - i, j)
-        if bc[Z_MAX] == OUTFLOW and vol_flux_z[NG + nz, j] < 0.0:
+        if bc[Z_MAX] == OUTFLOW and (vacuum[Z_MAX] > 0.0 or vol_flux_z[NG + nz, j] < 0.0):
             for i in range(NG):
                 _make_void(frac, n, NG + nz + i, j)
