@@ -32,6 +32,15 @@ report:
     at 8 × 61 the solver's aluminium density at 12 µs lies further from the 128 × 976
     reference than the 16 × 122 row of the accuracy-against-cost table (L1 0.20 g/cm³ at the
     high speed, 0.055 at the low; BENCHMARKS.md "Flyer plate: accuracy against cost")
+  continuity: >-
+    the simulator's continuity floor (issue 18) was measured at 16 × 122, not at this grid:
+    there a 1e-9 relative change of any aluminium parameter moves the density at 12 µs by at
+    most 7e-8 g/cm³ RMS, far below every error in this report
+  domain: >-
+    the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
+    widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³
+    RMS in the high-speed ROI and 0.006 in the low-speed one (64 × 488;
+    packages/hydro/docs/flyer_plate.md "The domain's edge")
   scale_note: a smoke run; its numbers show that the pipeline learns, not the paper's findings
   differences:
     - "grid 8 × 61 (0.2 cm cells) instead of the paper's 64 × 488: the compaction and elastic

@@ -23,5 +23,15 @@ report:
   simulator_error: >-
     64 × 488: L1 0.045 g/cm³ (high speed) and 0.0067 (low) from the 128 × 976 reference at
     12 µs (BENCHMARKS.md "Flyer plate: accuracy against cost")
+  continuity: >-
+    simulator continuity at 64 × 488 (issue 18): within 1e-6 g/cm³ RMS for a 1e-9 parameter
+    change at 4 µs, but not after ~8 µs (3e-6 at 8 µs, 8e-5–8e-4 at 12 µs, next to the case wall
+    first): a noise floor of that size sits in these data (packages/hydro/docs/solver.md
+    "Continuity")
+  domain: >-
+    the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
+    widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³
+    RMS in the high-speed ROI and 0.006 in the low-speed one (64 × 488;
+    packages/hydro/docs/flyer_plate.md "The domain's edge")
   differences:
     - "our own open hydrocode, not CTH"

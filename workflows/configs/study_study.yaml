@@ -36,6 +36,16 @@ report:
     16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.20 g/cm³ (high
     speed) and 0.055 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Flyer plate:
     accuracy against cost")
+  continuity: >-
+    simulator continuity floor at this grid (issue 18): a 1e-9 relative change of any of the
+    nine aluminium parameters moves the aluminium density by at most 7e-8 g/cm³ RMS (2e-6 in a
+    cell) at 12 µs; the response is linear at 4 and 8 µs at every speed and at 12 µs at the
+    high speed (packages/hydro/docs/solver.md "Continuity")
+  domain: >-
+    the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
+    widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³
+    RMS in the high-speed ROI and 0.006 in the low-speed one (64 × 488;
+    packages/hydro/docs/flyer_plate.md "The domain's edge")
   scale_note: every stage resumable; wall times and load beside each stage below
   differences:
     - "grid 16 × 122 (0.1 cm cells) instead of 64 × 488: fronts span fewer cells, so the

@@ -14,7 +14,7 @@ train:
   experiments: [d2p_low, ..., r2p_noisy]   # shipped r2pvae configs (the paper's tables)
   set: {trainer.max_epochs: 40}            # r2pvae fit flags applied to every experiment
 evaluate: {n_posterior: 500, seed: 0}
-report: {simulator_error: "...", scale_note: "..."}
+report: {simulator_error: "...", continuity: "...", domain: "...", scale_note: "..."}
 ```
 """
 

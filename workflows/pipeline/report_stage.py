@@ -159,7 +159,7 @@ def write_report(config: StudyConfig, out: Path) -> Path:
         f"- training flags beyond the shipped configs: `{json.dumps(config.train.set)}`",
         f"- posterior samples per test case: {config.evaluate.n_posterior}",
     ]
-    for key in ("simulator_error", "scale_note"):
+    for key in ("simulator_error", "continuity", "domain", "scale_note"):
         if note.get(key):
             lines.append(f"- {key.replace('_', ' ')}: {note[key]}")
     lines += ["", "## Findings of the paper, checked", ""]

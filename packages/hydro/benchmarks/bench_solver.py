@@ -23,7 +23,9 @@ import time
 
 NR, NZ = 64, 488
 STEPS = 300
-TARGET = 2.4e7  # issue 3: single-material path within 2x of CloverLeaf's 4.8e7 on one core
+#: issue 3's bar for the single-material path (set as 'within 2x of CloverLeaf's 4.8e7'; that
+#: figure was wrong: CloverLeaf_ref's Fortran kernels run this grid at 9-10e6 here, issue 15)
+TARGET = 2.4e7
 FIRST_BAR = 3.0e6  # issue 3's first bar (multi-material case)
 MULTI_AIM = 1.0e7  # issue 3's aim for the multi-material path
 
@@ -120,7 +122,7 @@ def main() -> None:
           f"{stressed / plain:.2f}× per step (a scene without strength runs no stress code). "
           "Targets (issue 3): multi-material flyer plate at least "
           f"{FIRST_BAR:.2g} cell-steps/s/core (aim {MULTI_AIM:.2g}); single-material path "
-          f"toward {TARGET:.2g} (within 2× of CloverLeaf's 4.8e7). Measured on a 2-core "
+          f"toward {TARGET:.2g} (issue 3's bar; CloverLeaf_ref's Fortran kernels, -O3 -march=native, one thread, run this grid at 9–10e6 on this kind of machine: issue 15). Measured on a 2-core "
           "machine shared with other jobs, so rates vary by up to ~2× between runs.")
 
 
