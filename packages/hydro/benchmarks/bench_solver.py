@@ -122,7 +122,9 @@ def main() -> None:
           f"{stressed / plain:.2f}× per step (a scene without strength runs no stress code). "
           "Targets (issue 3): multi-material flyer plate at least "
           f"{FIRST_BAR:.2g} cell-steps/s/core (aim {MULTI_AIM:.2g}); single-material path "
-          f"toward {TARGET:.2g} (issue 3's bar; CloverLeaf_ref's Fortran kernels, -O3 -march=native, one thread, run this grid at 9–10e6 on this kind of machine: issue 15). Measured on a 2-core "
+          f"toward {TARGET:.2g} (issue 3's bar; CloverLeaf_ref's Fortran kernels, "
+          "-O3 -march=native, one thread, run this grid at 9–10e6 on this kind of machine: "
+          "issue 15). Measured on a 2-core "
           "machine shared with other jobs, so rates vary by up to ~2× between runs.")
 
 
