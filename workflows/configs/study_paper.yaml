@@ -24,10 +24,10 @@ report:
     64 × 488: L1 0.045 g/cm³ (high speed) and 0.0067 (low) from the 128 × 976 reference at
     12 µs (BENCHMARKS.md "Flyer plate: accuracy against cost")
   continuity: >-
-    simulator continuity at 64 × 488 (issue 18): within 1e-6 g/cm³ RMS for a 1e-9 parameter
-    change at 4 µs, but not after ~8 µs (3e-6 at 8 µs, 8e-5–8e-4 at 12 µs, next to the case wall
-    first): a noise floor of that size sits in these data (packages/hydro/docs/solver.md
-    "Continuity")
+    simulator continuity at 64 × 488 (issue 18, gamma0 and ps at three speeds): a 1e-9
+    relative change moves the aluminium density by at most 7e-10 g/cm³ RMS at 4 µs, but at 8 µs
+    by 3e-6–7e-6 (low, medium) and 2e-2–5e-2 (high), at 12 µs by 1e-4–2e-3: a noise floor of
+    that size sits in these data (packages/hydro/docs/solver.md "Continuity")
   domain: >-
     the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
     widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³
