@@ -17,6 +17,7 @@ from typing import Final
 IDEAL_GAS: Final = 0
 STIFFENED_GAS: Final = 1
 MIE_GRUNEISEN: Final = 2
+TABULATED: Final = 3
 
 EOS_NPARAM: Final = 16
 
@@ -43,6 +44,14 @@ MG_A3: Final = 9
 MG_A4: Final = 10
 MG_MU_CAP: Final = 11  # μ beyond which E_R(μ) is continued by its quadratic Taylor polynomial
 MG_K0: Final = 12  # reference bulk modulus K0 = ρ0 cs², dyne/cm²
+
+# tabulated F(ρ, T) (`tabulated`): these header slots, then the ρ grid, the T grid and 9 values
+# per node from slot EOS_NPARAM on; the array is longer than EOS_NPARAM (the solver pads the
+# other materials' rows to the longest, `tabulated_eos.stack_eos_params`)
+TB_NR: Final = 0  # number of densities NR (−)
+TB_NT: Final = 1  # number of temperatures NT (−)
+TB_RHO0: Final = 2  # reference density ρ0 (Sesame 201 record), g/cm³; 0 if none
+TB_K0: Final = 3  # reference bulk modulus K0 (Sesame 201 record), dyne/cm²; 0 if none
 
 # 1 − s μ_cap: the CTH series is used for μ ≤ μ_cap = (1 − MG_CAP_MARGIN)/s
 MG_CAP_MARGIN: Final = 0.1
