@@ -1,10 +1,12 @@
 """Material models of hydro: EoS, P–α porosity, von Mises strength, Hugoniots.
 
-Parameter classes (`IdealGas`, `StiffenedGas`, `MieGruneisen`, `PAlpha`, `VonMises`,
-`Material`) validate themselves and pack into float64 arrays laid out in `layout`; the solver's
-Numba kernels call the point functions of `eos`, `porosity` and `strength` with those arrays
-and integer model ids. `hugoniot` computes shock states and impedance matches. Units CGS,
-temperature in eV. See docs/materials.md for the physics and the choices made.
+Parameter classes (`IdealGas`, `StiffenedGas`, `MieGruneisen`, `TabulatedEos`, `PAlpha`,
+`VonMises`, `Material`) validate themselves and pack into float64 arrays laid out in
+`layout`; the solver's Numba kernels call the point functions of `eos`, `porosity` and
+`strength` with those arrays and integer model ids. `hugoniot` computes shock states and
+impedance matches; `sesame` reads and writes Sesame ASCII tables (`tabulated`: their
+interpolant). Units CGS, temperature in eV. See docs/materials.md for the physics and the
+choices made.
 """
 
 from hydro.materials import eos, layout, porosity, strength
@@ -31,6 +33,8 @@ from hydro.materials.parameters import (
     VonMises,
     y_coefficients,
 )
+from hydro.materials.sesame import SesameError, SesameTable, read_sesame, tabulate, write_sesame
+from hydro.materials.tabulated_eos import TableRangeError, TabulatedEos
 
 __all__ = [
     "EOS_MODELS",
@@ -44,7 +48,11 @@ __all__ = [
     "MieGruneisen",
     "PAlpha",
     "ParameterError",
+    "SesameError",
+    "SesameTable",
     "StiffenedGas",
+    "TableRangeError",
+    "TabulatedEos",
     "VonMises",
     "eos",
     "hugoniot_curve",
@@ -53,7 +61,10 @@ __all__ = [
     "layout",
     "porosity",
     "precursor_state",
+    "read_sesame",
     "strength",
+    "tabulate",
     "two_wave_state",
+    "write_sesame",
     "y_coefficients",
 ]

@@ -1,7 +1,9 @@
 """EoS dispatch: Numba point functions `(model_id, params, ...)` for the solver, and array maps.
 
-`model_id` is one of `layout.IDEAL_GAS`, `layout.STIFFENED_GAS`, `layout.MIE_GRUNEISEN`;
-`params` the model's packed float64 array (`layout.EOS_NPARAM` long, from `pack()`).
+`model_id` is one of `layout.IDEAL_GAS`, `layout.STIFFENED_GAS`, `layout.MIE_GRUNEISEN`,
+`layout.TABULATED`; `params` the model's packed float64 array (`layout.EOS_NPARAM` long, from
+`pack()`; a table's is longer). The table's functions (`tabulated`) are called, not inlined,
+and only a table's id reaches them: a scene without a table never runs them.
 Units: ρ g/cm³, E specific internal energy erg/g, P dyne/cm², T eV, c² cm²/s².
 An unknown model id returns NaN (kernels cannot raise); the parameter classes never produce one.
 
@@ -13,7 +15,8 @@ from numba import njit
 
 from hydro.materials import gases
 from hydro.materials import mie_gruneisen as mg
-from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS
+from hydro.materials import tabulated as tab
+from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS, TABULATED
 
 
 @njit(cache=True, inline="always")
@@ -25,6 +28,8 @@ def pressure(model_id, params, rho, e):
         return gases.ideal_pressure(params, rho, e)
     if model_id == STIFFENED_GAS:
         return gases.stiffened_pressure(params, rho, e)
+    if model_id == TABULATED:
+        return tab.pressure(params, rho, e)
     return np.nan
 
 
@@ -37,6 +42,8 @@ def sound_speed_squared(model_id, params, rho, e):
         return gases.ideal_sound_speed_squared(params, rho, e)
     if model_id == STIFFENED_GAS:
         return gases.stiffened_sound_speed_squared(params, rho, e)
+    if model_id == TABULATED:
+        return tab.sound_speed_squared(params, rho, e)
     return np.nan
 
 
@@ -49,6 +56,8 @@ def pressure_derivatives(model_id, params, rho, e):
         return gases.ideal_pressure_derivatives(params, rho, e)
     if model_id == STIFFENED_GAS:
         return gases.stiffened_pressure_derivatives(params, rho, e)
+    if model_id == TABULATED:
+        return tab.pressure_derivatives(params, rho, e)
     return np.nan, np.nan, np.nan
 
 
@@ -61,6 +70,8 @@ def temperature(model_id, params, rho, e):
         return gases.ideal_temperature(params, rho, e)
     if model_id == STIFFENED_GAS:
         return gases.stiffened_temperature(params, rho, e)
+    if model_id == TABULATED:
+        return tab.temperature(params, rho, e)
     return np.nan
 
 
@@ -73,6 +84,8 @@ def energy_from_temperature(model_id, params, rho, t):
         return gases.ideal_energy_from_temperature(params, rho, t)
     if model_id == STIFFENED_GAS:
         return gases.stiffened_energy_from_temperature(params, rho, t)
+    if model_id == TABULATED:
+        return tab.energy_from_temperature(params, rho, t)
     return np.nan
 
 
@@ -85,6 +98,8 @@ def energy_from_pressure(model_id, params, rho, p):
         return gases.ideal_energy_from_pressure(params, rho, p)
     if model_id == STIFFENED_GAS:
         return gases.stiffened_energy_from_pressure(params, rho, p)
+    if model_id == TABULATED:
+        return tab.energy_from_pressure(params, rho, p)
     return np.nan
 
 

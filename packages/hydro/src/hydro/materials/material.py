@@ -3,7 +3,8 @@
 A material is an EoS plus optional P–α porosity and optional von Mises strength, and an optional
 tension limit P_min (dyne/cm², ≤ 0; −inf for no cutoff; None: the solver's default,
 `hydro.solver.tension.default_tension_limit`). Porosity and
-strength need a solid reference state (ρ0, cs), so they require the Mie–Grüneisen EoS. The
+strength need a solid reference state (ρ0, cs), so they require the Mie–Grüneisen EoS or a
+table with a 201 record (`TabulatedEos`, cs = √(K0/ρ0)). The
 cross-constraints ρ_p < ρ0 and ce ≤ cs are checked here and reported with dotted fields
 (``"porosity.rho_p"``, ``"porosity.ce"``). ce = cs is legal (no elastic pore collapse).
 
@@ -26,8 +27,15 @@ from hydro.materials.parameters import (
     StiffenedGas,
     VonMises,
 )
+from hydro.materials.tabulated_eos import TabulatedEos
 
-_EOS_TYPES = (IdealGas, StiffenedGas, MieGruneisen)
+_EOS_TYPES = (IdealGas, StiffenedGas, MieGruneisen, TabulatedEos)
+
+
+def _is_solid(eos) -> bool:
+    """Whether `eos` has a solid reference state (ρ0, cs)."""
+    return isinstance(eos, MieGruneisen) or (isinstance(eos, TabulatedEos)
+                                             and eos.reference_density is not None)
 
 
 @dataclass(frozen=True)
@@ -36,7 +44,7 @@ class Material:
     optional `tension_limit` (dyne/cm², ≤ 0, −inf: no cutoff; None: the solver's default)."""
 
     name: str
-    eos: IdealGas | StiffenedGas | MieGruneisen
+    eos: IdealGas | StiffenedGas | MieGruneisen | TabulatedEos
     porosity: PAlpha | None = None
     strength: VonMises | None = None
     tension_limit: float | None = None
@@ -51,7 +59,7 @@ class Material:
         if self.strength is not None:
             if not isinstance(self.strength, VonMises):
                 raise ParameterError("strength", self.strength, "must be a VonMises object")
-            if not isinstance(self.eos, MieGruneisen):
+            if not _is_solid(self.eos):
                 raise ParameterError("strength", self.strength.model, _NEEDS_SOLID)
         if self.tension_limit is not None:
             self._check_tension_limit()
@@ -69,7 +77,7 @@ class Material:
         por = self.porosity
         if not isinstance(por, PAlpha):
             raise ParameterError("porosity", por, "must be a PAlpha object")
-        if not isinstance(self.eos, MieGruneisen):
+        if not _is_solid(self.eos):
             raise ParameterError("porosity", por.model, _NEEDS_SOLID)
         if por.rho_p >= self.eos.rho0:
             raise ParameterError("porosity.rho_p", por.rho_p, f"must be < rho0 = {self.eos.rho0!r}")
@@ -122,4 +130,5 @@ class Material:
         return self.strength.pack(self.eos)
 
 
-_NEEDS_SOLID = "needs a solid EoS with a reference state (model 'mie_gruneisen')"
+_NEEDS_SOLID = ("needs a solid EoS with a reference state (model 'mie_gruneisen', or 'table' "
+                "with a 201 record)")
