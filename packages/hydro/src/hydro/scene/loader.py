@@ -55,13 +55,13 @@ def load_scene(name_or_path: str | Path, overrides: Mapping[str, Any] | None = N
     "regions.flyer.velocity_z": -5.0e5, "materials.aluminum.porosity.ps": 6e9}`.
     Raises `SceneError` naming the offending key and value.
     """
-    text, default_name = _scene_source(name_or_path)
+    text, default_name, base = _scene_source(name_or_path)
     try:
         document = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise SceneError("scene", str(name_or_path), f"is not valid TOML: {error}") from error
     document = apply_overrides(document, overrides)
-    scene = scene_from_document(document, default_name)
+    scene = scene_from_document(document, default_name, base)
     if scene.name == "flyer_plate":
         from hydro.scenes import flyer_plate
 
@@ -69,24 +69,27 @@ def load_scene(name_or_path: str | Path, overrides: Mapping[str, Any] | None = N
     return scene
 
 
-def _scene_source(name_or_path: str | Path) -> tuple[str, str]:
+def _scene_source(name_or_path: str | Path) -> tuple[str, str, Path | None]:
     name = str(name_or_path)
     if name in builtin_scenes():
-        return builtin_scene_text(name), name
+        return builtin_scene_text(name), name, None
     path = Path(name)
     if path.suffix == ".toml" and path.is_file():
-        return path.read_text(encoding="utf-8"), path.stem
+        return path.read_text(encoding="utf-8"), path.stem, path.resolve().parent
     raise SceneError(
         "scene", name, f"neither a built-in scene ({', '.join(builtin_scenes())}) nor a TOML file"
     )
 
 
-def scene_from_document(document: Mapping[str, Any], default_name: str = "scene") -> Scene:
-    """Validate a raw scene document (a parsed TOML mapping) into a `Scene`."""
+def scene_from_document(document: Mapping[str, Any], default_name: str = "scene",
+                        base: Path | None = None) -> Scene:
+    """Validate a raw scene document (a parsed TOML mapping) into a `Scene`; relative table
+    paths (`eos = { model = "table", path = ... }`) resolve against `base` (the scene file's
+    directory; the working directory when None)."""
     checks.reject_unknown(document, TOP_LEVEL_KEYS, "")
     grid = _grid(checks.table(document, "grid", ""))
     time = _time(checks.table(document, "time", ""))
-    materials = _materials(checks.table(document, "materials", ""))
+    materials = _materials(checks.table(document, "materials", ""), base)
     regions = _regions(document.get("regions"), materials, grid)
     boundaries = _boundaries(checks.table(document, "boundaries", "", default={}), grid, materials)
     output = _output(checks.table(document, "output", "", default={}))
@@ -163,7 +166,26 @@ def _model(raw: dict, path: str, registry: Mapping[str, type]) -> Any:
         raise SceneError(f"{path}.{error.field}", error.value, error.reason) from error
 
 
-def _materials(raw: dict) -> dict[str, mat.Material]:
+def _table_eos(raw: dict, path: str, base: Path | None) -> mat.TabulatedEos:
+    """`eos = { model = "table", path = "...", material_id = N }` (docs/materials.md)."""
+    checks.reject_unknown(raw, ("model", "path", "material_id"), path)
+    file = Path(checks.string(raw, "path", path))
+    material_id = checks.integer(raw, "material_id", path, default=None, minimum=0)
+    if not file.is_absolute():
+        file = (base if base is not None else Path.cwd()) / file
+    try:
+        return mat.TabulatedEos.from_file(file, material_id)
+    except mat.SesameError as error:
+        raise SceneError(f"{path}.path", str(file), str(error)) from error
+
+
+def _eos(raw: dict, path: str, base: Path | None) -> Any:
+    if raw.get("model") == mat.TabulatedEos.model:
+        return _table_eos(raw, path, base)
+    return _model(raw, path, {**mat.EOS_MODELS, mat.TabulatedEos.model: mat.TabulatedEos})
+
+
+def _materials(raw: dict, base: Path | None = None) -> dict[str, mat.Material]:
     if not raw:
         raise SceneError("materials", raw, "a scene needs at least one material")
     materials: dict[str, mat.Material] = {}
@@ -172,7 +194,7 @@ def _materials(raw: dict) -> dict[str, mat.Material]:
         if not isinstance(table, Mapping):
             raise SceneError(path, table, "must be a table")
         checks.reject_unknown(table, ("eos", "porosity", "strength", "tension_limit"), path)
-        eos = _model(checks.table(table, "eos", path), f"{path}.eos", mat.EOS_MODELS)
+        eos = _eos(checks.table(table, "eos", path), f"{path}.eos", base)
         porosity = strength = None
         if "porosity" in table:
             porosity = _model(

@@ -2,7 +2,8 @@
 
 The model dispatch happens once per call, outside the cell loop, so each loop calls one
 model's point functions (`hydro.materials.gases`, `hydro.materials.mie_gruneisen`) and the
-ideal-gas loop vectorises. An unknown model id gives NaN, which the state check reports.
+ideal-gas loop vectorises. A tabulated EoS's loops live in `eos_table` (only its id reaches
+them). An unknown model id gives NaN, which the state check reports.
 """
 
 import math
@@ -12,7 +13,8 @@ from numba import njit
 
 from hydro.materials import gases
 from hydro.materials import mie_gruneisen as mg
-from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS
+from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS, TABULATED
+from hydro.solver.eos_table import table_update, table_update_present
 from hydro.solver.layout import NG
 
 
@@ -60,6 +62,8 @@ def eos_update(eos_id, eos_params, density, energy, pressure, soundspeed, nr, nz
         _stiffened(eos_params, density, energy, pressure, soundspeed, nr, nz)
     elif eos_id == MIE_GRUNEISEN:
         _mie_gruneisen(eos_params, density, energy, pressure, soundspeed, nr, nz)
+    elif eos_id == TABULATED:
+        table_update(eos_params, density, energy, pressure, soundspeed, nr, nz)
     else:
         pressure[:, :] = np.nan
         soundspeed[:, :] = np.nan
@@ -116,6 +120,8 @@ def eos_update_present(eos_id, eos_params, frac, density, energy, pressure, soun
         _stiffened_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
     elif eos_id == MIE_GRUNEISEN:
         _mie_gruneisen_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
+    elif eos_id == TABULATED:
+        table_update_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
     else:
         pressure[:, :] = np.nan
         soundspeed[:, :] = np.nan

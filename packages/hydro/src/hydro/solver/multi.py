@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from hydro.materials.tabulated_eos import stack_eos_params
 from hydro.scene import Scene
 from hydro.solver import boundaries as bnd
 from hydro.solver import diagnostics as diag
@@ -28,6 +29,7 @@ from hydro.solver import initial
 from hydro.solver import layout as L
 from hydro.solver.alpha_remap import alpha_fluxes_r, alpha_fluxes_z, alpha_from_mass, alpha_mass
 from hydro.solver.driver import Simulation
+from hydro.solver.eos_table import table_reason
 from hydro.solver.eos_update import eos_update_present
 from hydro.solver.errors import SolverError
 from hydro.solver.free_surface import free_surface_nodes, receding_nodes
@@ -65,8 +67,7 @@ class MultiMaterialSimulation(Simulation):
         materials = [scene.materials[name] for name in names]
         self.n = len(materials)
         self.eos_ids = np.array([mat.eos_id for mat in materials], dtype=np.int64)
-        self.eos_params_all = np.ascontiguousarray(np.stack([mat.eos_params
-                                                             for mat in materials]))
+        self.eos_params_all = np.ascontiguousarray(stack_eos_params(materials))
         self.ref_density = np.array([initial.reference_or_one(mat) for mat in materials])
         self.por_params_all = np.ascontiguousarray(np.stack([mat.porosity_params
                                                              for mat in materials]))
@@ -315,8 +316,10 @@ class MultiMaterialSimulation(Simulation):
                                     ms.mat_soundspeed, s.vel_r0, s.vel_z0, self.n, m.nr, m.nz,
                                     self._cell)
         if code != diag.OK:
-            raise SolverError(st.steps, st.time, (int(self._cell[0]), int(self._cell[1])),
-                              REASONS[code])
+            cell = (int(self._cell[0]), int(self._cell[1]))
+            raise SolverError(st.steps, st.time, cell,
+                              table_reason(self.scene, ms.frac0, ms.rho0, ms.ener0, ms.alpha0,
+                                           cell) or REASONS[code])
 
     def fields(self) -> dict[str, np.ndarray]:
         """Interior cell fields at the current time: the bulk ones of `Simulation.fields`

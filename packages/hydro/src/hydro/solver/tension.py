@@ -60,7 +60,7 @@ def default_tension_limit(material: Material) -> float:
     """The documented default P_min (dyne/cm², ≤ 0; −inf for no cutoff) of `material`."""
     if material.porosity is not None:
         return -POROUS_TENSION_FRACTION * float(material.porosity.pe)
-    if isinstance(material.eos, MieGruneisen):
+    if isinstance(material.eos, MieGruneisen) or getattr(material.eos, "bulk_modulus", None):
         return -SOLID_TENSION_FRACTION * material.eos.rho0 * material.eos.cs ** 2
     return -math.inf
 
