@@ -65,7 +65,11 @@ def _alpha(pp, porous, p):
 
 @njit(cache=True)
 def _volume_residual(eos_id, ep, alpha, v1, e1, p1, p, v):
-    return pressure(eos_id, ep, alpha / v, e1 + 0.5 * (p + p1) * (v1 - v)) - alpha * p
+    r = pressure(eos_id, ep, alpha / v, e1 + 0.5 * (p + p1) * (v1 - v)) - alpha * p
+    # NaN: beyond a table's density or energy, i.e. compressed further than any table state
+    # (the bracket's low volume); counting it as "compressed enough" keeps the bisection
+    # inside the table
+    return r if r == r else math.inf
 
 
 @njit(cache=True)
