@@ -266,3 +266,29 @@ z = [0.0, 1.0]
     scene.write_text(scene.read_text().replace('"al.ses"', '"missing.ses"'))
     with pytest.raises(SceneError, match=r"materials\.aluminum\.eos\.path.*cannot be read"):
         load_scene(scene)
+
+
+def test_cold_continuation_is_continuous_and_mie_gruneisen(al16):
+    """Below the first isotherm P = P_0 + Γρ_0 (E − E_0): P and c² continuous at the edge,
+    ∂P/∂E = Γ0 ρ0 as for the analytic aluminium (P linear in E there), c² the isentropic
+    derivative of the continued P."""
+    # off the nodes: across a node the interpolant's third ρ-derivative jumps (ρ0 carries the
+    # reference curve's kink), which central differences do not resolve
+    for r in (2.2, 2.75, 3.4):
+        e0 = float(al16.energy_from_temperature(r, al16.table.t[0]))
+        de = 1e-6 * AL.cs**2  # P carries ~1 dyne/cm² of round-off (through the inverted T)
+        p_in, p_out = al16.pressure(r, e0 + de), al16.pressure(r, e0 - de)
+        # Γρ_0 = Γ0 ρ0 to the table's accuracy (a few 1e-5 at 24 nodes near the density edge)
+        assert p_in - p_out == pytest.approx(2 * de * AL.gamma0 * AL.rho0, rel=1e-3)
+        # c² is continuous (not smooth) there: the sides differ by O(δE/cs²)
+        tiny = 1e-12 * AL.cs**2
+        c_in = al16.sound_speed_squared(r, e0 + tiny)
+        c_out = al16.sound_speed_squared(r, e0 - tiny)
+        assert c_in == pytest.approx(c_out, rel=1e-10)
+        e = e0 - 0.3 * AL.cs**2  # far below: T < 0 for the analytic model
+        assert math.isnan(al16.temperature(r, e))
+        dr, dd = 1e-5, 1e-5 * AL.cs**2
+        p_r = (al16.pressure(r + dr, e) - al16.pressure(r - dr, e)) / (2 * dr)
+        p_e = (al16.pressure(r, e + dd) - al16.pressure(r, e - dd)) / (2 * dd)
+        p = float(al16.pressure(r, e))
+        assert al16.sound_speed_squared(r, e) == pytest.approx(p_r + p * p_e / r**2, rel=1e-6)

@@ -21,8 +21,9 @@ contain the node (or interval) the one with the smallest 6th divided difference 
 the other direction) is used — the ENO choice (Harten et al. 1987, J. Comput. Phys. 71, 231),
 so that a kink of the data at a node (the Mie–Grüneisen reference curve's d²P/dρ² jumps at
 ρ0) stays out of the stencils of its neighbours — provided each side of the kink has at least
-7 nodes (with fewer, every stencil crosses it and the error near it falls only like h²). The stencil choice is made once, when the
-table is built; the interpolant itself has no switches.
+7 nodes (with fewer, every stencil crosses it: 16 nodes over [2.2, 4.6] g/cm³ gave a 1 %
+pressure error in tension). The stencil choice is made once, when the table is built; the
+interpolant itself has no switches.
 
 If the data are exactly thermodynamically consistent (a table written from an analytic model)
 the nodal values are those of the model's F to the accuracy above; for a real table, whose P and

@@ -30,8 +30,21 @@ the round-off of T, so where it ends cannot change the answer above round-off (t
 requirement of issue 18); on a node the two neighbouring intervals give the same root because
 Ẽ is continuous there. `energy_from_pressure` solves P̃(ρ, T) = P the same way.
 
-Outside the table (ρ or T beyond the grid, E or P beyond the values at T_0, T_last) every
-function returns NaN: kernels cannot raise. `hydro.materials.tabulated_eos.TabulatedEos.check`
+Cold continuation. Below the table's first isotherm T_0 (E < E_0(ρ) = Ẽ(ρ, T_0)) P(ρ, E) is
+continued in Mie–Grüneisen form from that edge,
+
+    P = P_0(ρ) + Γρ_0(ρ) (E − E_0(ρ)),   Γρ_0 = ∂P/∂E|_ρ = P_T/C_v at (ρ, T_0),
+
+so P is C¹ and c² continuous across the edge (Γρ_0 is a function of ρ alone, so this is a
+thermodynamically consistent EoS of its own), and for the project's Mie–Grüneisen solids
+(P linear in E at fixed ρ) it is the model itself to the table's accuracy. It exists because
+the P–α update and the tension cutoff evaluate the solid EoS at trial states below any
+physical temperature (the fully compacted trial α = 1 of a distended sample has the solid at
+the bulk density with the bulk energy: T < 0 for the analytic aluminium); `temperature` there
+is NaN (no temperature below the table).
+
+Outside the table otherwise (ρ beyond the grid, E above Ẽ(ρ, T_last)) every function returns
+NaN: kernels cannot raise. `hydro.materials.tabulated_eos.TabulatedEos.check`
 (called by the solver's state check) turns a NaN into an error naming the material, the
 variable and the value.
 
@@ -217,8 +230,54 @@ def solve_temperature(params, which, rho, x):
 
 
 @njit(cache=True)
+def _edge(params, rho):
+    """D^{p,q}F at (ρ, T_0), the table's first isotherm: 9 values, index 3p + q (p ≤ 2 in ρ,
+    q ≤ 2 in T); only the ρ-direction basis enters there. NaN outside the density grid."""
+    nr = n_rho(params)
+    ro = EOS_NPARAM
+    do = ro + nr + n_t(params)
+    i = _cell(params, ro, nr, rho)
+    out = [math.nan] * 9
+    if i < 0:
+        return out
+    hx = params[ro + i + 1] - params[ro + i]
+    bx = _basis((rho - params[ro + i]) / hx, hx)
+    for k in range(9):
+        out[k] = 0.0
+    for a in range(2):
+        base = do + 9 * (i + a)
+        for p in range(3):
+            for q in range(3):
+                c = params[base + 3 * p + q]
+                for d in range(3):
+                    out[3 * d + q] += c * bx[9 * a + 3 * p + d]
+    return out
+
+
+@njit(cache=True)
+def _cold(params, rho):
+    """(E_0, P_0, Γρ_0, dE_0/dρ, dP_0/dρ, dΓρ_0/dρ) on the first isotherm T_0 (the cold edge
+    of the table): E_0 = F − T_0 F_T, P_0 = ρ² F_ρ, Γρ_0 = ∂P/∂E|_ρ = P_T/C_v."""
+    t0 = params[EOS_NPARAM + n_rho(params)]
+    d = _edge(params, rho)
+    f, ft, ftt, fr, frt, frtt, frr, frrt = d[0], d[1], d[2], d[3], d[4], d[5], d[6], d[7]
+    r2 = rho * rho
+    cv = -t0 * ftt
+    p_t = r2 * frt
+    g = p_t / cv
+    dp_t = 2.0 * rho * frt + r2 * frrt
+    dcv = -t0 * frtt
+    return (f - t0 * ft, r2 * fr, g, fr - t0 * frt, 2.0 * rho * fr + r2 * frr,
+            (dp_t * cv - p_t * dcv) / (cv * cv))
+
+
+@njit(cache=True)
 def _state(params, rho, e):
-    """(T, P, ∂P/∂ρ|_E, ∂P/∂E|_ρ) at (ρ, E)."""
+    """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ) at (ρ, E); below the cold edge (E < E_0(ρ)) the Mie–Grüneisen
+    continuation P = P_0 + Γρ_0 (E − E_0) (module doc)."""
+    e0, p0, g, de0, dp0, dg = _cold(params, rho)
+    if e < e0:
+        return p0 + g * (e - e0), dp0 + dg * (e - e0) - g * de0, g
     t = solve_temperature(params, E_TARGET, rho, e)
     _, fr, _, frr, frt, ftt = free_energy(params, rho, t)
     r2 = rho * rho
@@ -228,28 +287,26 @@ def _state(params, rho, e):
     dp_drho_t = 2.0 * rho * fr + r2 * frr
     de_drho_t = fr - t * frt
     dp_de = p_t / cv
-    return t, p, dp_drho_t - dp_de * de_drho_t, dp_de
+    return p, dp_drho_t - dp_de * de_drho_t, dp_de
 
 
 @njit(cache=True)
 def pressure(params, rho, e):
-    """P(ρ, E) = ρ² F̃_ρ(ρ, T(ρ, E)), dyne/cm²."""
-    t = solve_temperature(params, E_TARGET, rho, e)
-    _, fr, _, _, _, _ = free_energy(params, rho, t)
-    return rho * rho * fr
+    """P(ρ, E) = ρ² F̃_ρ(ρ, T(ρ, E)) (the cold continuation below E_0(ρ)), dyne/cm²."""
+    p, _, _ = _state(params, rho, e)
+    return p
 
 
 @njit(cache=True)
 def pressure_derivatives(params, rho, e):
     """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ): dyne/cm², cm²/s², g/cm³."""
-    _, p, dp_drho, dp_de = _state(params, rho, e)
-    return p, dp_drho, dp_de
+    return _state(params, rho, e)
 
 
 @njit(cache=True)
 def sound_speed_squared(params, rho, e):
     """c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ, cm²/s²."""
-    _, p, dp_drho, dp_de = _state(params, rho, e)
+    p, dp_drho, dp_de = _state(params, rho, e)
     return dp_drho + p * dp_de / (rho * rho)
 
 
@@ -268,6 +325,9 @@ def energy_from_temperature(params, rho, t):
 
 @njit(cache=True)
 def energy_from_pressure(params, rho, p):
-    """E(ρ, P): T from P̃(ρ, T) = P, then Ẽ(ρ, T), erg/g."""
+    """E(ρ, P): T from P̃(ρ, T) = P, then Ẽ(ρ, T) (the cold continuation below P_0(ρ)), erg/g."""
+    e0, p0, g, _, _, _ = _cold(params, rho)
+    if p < p0:
+        return e0 + (p - p0) / g
     t = solve_temperature(params, P_TARGET, rho, p)
     return energy_from_temperature(params, rho, t)

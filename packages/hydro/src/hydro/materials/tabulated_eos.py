@@ -107,22 +107,20 @@ class TabulatedEos(_EosMethods):
         t = self.table
         if not t.rho[0] <= rho <= t.rho[-1]:
             raise TableRangeError(material, "density", rho, (t.rho[0], t.rho[-1]), "g/cm³")
-        e_lo = float(self.energy_from_temperature(rho, t.t[0]))
         e_hi = float(self.energy_from_temperature(rho, t.t[-1]))
-        if not e_lo <= e <= e_hi:
+        if not e <= e_hi:  # below the first isotherm: the cold continuation (`tabulated`)
             raise TableRangeError(material, f"specific energy (at density {rho:.6g} g/cm³)", e,
-                                  (e_lo, e_hi), "erg/g")
+                                  (-math.inf, e_hi), "erg/g")
 
     def check_pressure(self, material: str, rho: float, p: float) -> None:
         """As `check` for a state given by (ρ, P)."""
         t = self.table
         if not t.rho[0] <= rho <= t.rho[-1]:
             raise TableRangeError(material, "density", rho, (t.rho[0], t.rho[-1]), "g/cm³")
-        e = [float(self.energy_from_temperature(rho, x)) for x in (t.t[0], t.t[-1])]
-        p_lo, p_hi = (float(self.pressure(rho, x)) for x in e)
-        if not p_lo <= p <= p_hi:
+        p_hi = float(self.pressure(rho, self.energy_from_temperature(rho, t.t[-1])))
+        if not p <= p_hi:
             raise TableRangeError(material, f"pressure (at density {rho:.6g} g/cm³)", p,
-                                  (p_lo, p_hi), "dyne/cm²")
+                                  (-math.inf, p_hi), "dyne/cm²")
 
     def consistency(self) -> float:
         """Largest |P̃ − P_file| / max|P_file| at the nodes: how far the file's P is from the
