@@ -214,16 +214,23 @@ def test_unknown_table_id_and_missing_301(tmp_path):
         read_sesame(_write_lines(tmp_path / "m.ses", lines))
 
 
-def test_outside_the_table_is_nan_in_kernels_and_a_named_error_in_python(al16):
-    e = float(AL.energy_from_temperature(3.0, 0.1))
-    assert math.isnan(al16.pressure(5.0, e))  # beyond the density grid (4.8 g/cm³)
-    assert math.isnan(al16.pressure(3.0, 1e14))
+def test_outside_the_table_kernels_continue_and_python_names_the_error(al16):
+    """Kernels continue beyond the table (finite, continuous at the edge: a trial state of an
+    iteration must not be NaN); `check`, which the solver's end-of-step check calls for a
+    material that is present, names the material, the variable and the value."""
+    hi = al16.table.rho[-1]
+    e = float(AL.energy_from_temperature(hi, 0.1))
+    p_edge = float(al16.pressure(hi, e))
+    p, dp_drho, _ = (float(x) for x in tab.pressure_derivatives(al16.packed, hi + 0.1, e))
+    assert p == pytest.approx(p_edge + 0.1 * dp_drho, rel=1e-12)
+    assert math.isnan(al16.temperature(hi + 0.1, e))
     with pytest.raises(TableRangeError, match=r"material 'aluminum': density 5 g/cm³ outside "
                                               r"its table \[1\.9"):
         al16.check("aluminum", 5.0, e)
     with pytest.raises(TableRangeError, match=r"material 'aluminum': specific energy \(at "
                                               r"density 3 g/cm³\) 1e\+14 erg/g outside"):
         al16.check("aluminum", 3.0, 1e14)
+    al16.check("aluminum", 3.0, -1e11)  # below the first isotherm: the cold continuation
 
 
 def test_a_table_is_a_solid_under_p_alpha(al16):

@@ -30,27 +30,32 @@ the round-off of T, so where it ends cannot change the answer above round-off (t
 requirement of issue 18); on a node the two neighbouring intervals give the same root because
 Ẽ is continuous there. `energy_from_pressure` solves P̃(ρ, T) = P the same way.
 
-Cold continuation. Below the table's first isotherm T_0 (E < E_0(ρ) = Ẽ(ρ, T_0)) P(ρ, E) is
-continued in Mie–Grüneisen form from that edge,
+Continuations. Beyond the edge isotherms T_0 and T_last (E < E_0(ρ) = Ẽ(ρ, T_0) or
+E > Ẽ(ρ, T_last)) P(ρ, E) is continued in Mie–Grüneisen form from that edge,
 
-    P = P_0(ρ) + Γρ_0(ρ) (E − E_0(ρ)),   Γρ_0 = ∂P/∂E|_ρ = P_T/C_v at (ρ, T_0),
+    P = P_j(ρ) + Γρ_j(ρ) (E − E_j(ρ)),   Γρ_j = ∂P/∂E|_ρ = P_T/C_v at (ρ, T_j),
 
-so P is C¹ and c² continuous across the edge (Γρ_0 is a function of ρ alone, so this is a
-thermodynamically consistent EoS of its own), and for the project's Mie–Grüneisen solids
-(P linear in E at fixed ρ) it is the model itself to the table's accuracy. It exists because
-the P–α update and the tension cutoff evaluate the solid EoS at trial states below any
-physical temperature (the fully compacted trial α = 1 of a distended sample has the solid at
-the bulk density with the bulk energy: T < 0 for the analytic aluminium); `temperature` there
-is NaN (no temperature below the table).
+so P is C¹ and c² continuous across the edge (Γρ_j is a function of ρ alone, so this is a
+thermodynamically consistent EoS of its own); for the project's Mie–Grüneisen solids (P linear
+in E at fixed ρ) it is the model itself to the table's accuracy. Beyond the density grid P is
+continued linearly in ρ at fixed E from the edge (P and c² continuous; ∂P/∂E|_ρ is taken from
+the edge, so there the derivatives are not exactly those of the continued P). `temperature`
+is NaN outside the table.
 
-Outside the table otherwise (ρ beyond the grid, E above Ẽ(ρ, T_last)) every function returns
-NaN: kernels cannot raise. `hydro.materials.tabulated_eos.TabulatedEos.check`
-(called by the solver's state check) turns a NaN into an error naming the material, the
-variable and the value.
+Why continue at all: the P–α update and the tension cutoff evaluate the solid EoS at trial
+states far from any physical one (the fully compacted trial α = 1 of a distended sample puts
+the solid at the bulk density with the bulk energy: T < 0 for the analytic aluminium), and
+the interface's mixed cells carry traces of a material (volume fraction ~1e-11) at extreme
+densities; a NaN there would stop the run. A material that is really present outside its
+table is an error: the solver's end-of-step check (`hydro.solver.eos_table`) stops the run
+when a tabulated material with volume fraction ≥ `hydro.solver.eos_table.FRAC_CHECK` is at a
+density outside the grid or an energy above the last isotherm, naming the material, the
+variable and the value (`TableRangeError`). Below the first isotherm is allowed: that
+continuation is the Mie–Grüneisen physics of the cold edge.
 
 Packed layout (`params`, float64): slots of `layout` (`TB_NR`, `TB_NT`, …) then the ρ grid
 (NR), the T grid (NT) and the node data, 9 values per node (T-major: node (i, j) at
-`TB_DATA + 9 (j NR + i)`, value k = 3p + q).
+`EOS_NPARAM + NR + NT + 9 (j NR + i)`, value k = 3p + q).
 """
 
 import math
@@ -230,8 +235,8 @@ def solve_temperature(params, which, rho, x):
 
 
 @njit(cache=True)
-def _edge(params, rho):
-    """D^{p,q}F at (ρ, T_0), the table's first isotherm: 9 values, index 3p + q (p ≤ 2 in ρ,
+def _edge(params, rho, j):
+    """D^{p,q}F at (ρ, T_j) on the isotherm of node j: 9 values, index 3p + q (p ≤ 2 in ρ,
     q ≤ 2 in T); only the ρ-direction basis enters there. NaN outside the density grid."""
     nr = n_rho(params)
     ro = EOS_NPARAM
@@ -245,7 +250,7 @@ def _edge(params, rho):
     for k in range(9):
         out[k] = 0.0
     for a in range(2):
-        base = do + 9 * (i + a)
+        base = do + 9 * (j * nr + i + a)
         for p in range(3):
             for q in range(3):
                 c = params[base + 3 * p + q]
@@ -255,29 +260,32 @@ def _edge(params, rho):
 
 
 @njit(cache=True)
-def _cold(params, rho):
-    """(E_0, P_0, Γρ_0, dE_0/dρ, dP_0/dρ, dΓρ_0/dρ) on the first isotherm T_0 (the cold edge
-    of the table): E_0 = F − T_0 F_T, P_0 = ρ² F_ρ, Γρ_0 = ∂P/∂E|_ρ = P_T/C_v."""
-    t0 = params[EOS_NPARAM + n_rho(params)]
-    d = _edge(params, rho)
+def _isotherm(params, rho, j):
+    """(E_j, P_j, Γρ_j, dE_j/dρ, dP_j/dρ, dΓρ_j/dρ) on the isotherm of node j (0: the cold
+    edge, NT − 1: the hot edge): E_j = F − T_j F_T, P_j = ρ² F_ρ, Γρ_j = ∂P/∂E|_ρ = P_T/C_v."""
+    tj = params[EOS_NPARAM + n_rho(params) + j]
+    d = _edge(params, rho, j)
     f, ft, ftt, fr, frt, frtt, frr, frrt = d[0], d[1], d[2], d[3], d[4], d[5], d[6], d[7]
     r2 = rho * rho
-    cv = -t0 * ftt
+    cv = -tj * ftt
     p_t = r2 * frt
     g = p_t / cv
     dp_t = 2.0 * rho * frt + r2 * frrt
-    dcv = -t0 * frtt
-    return (f - t0 * ft, r2 * fr, g, fr - t0 * frt, 2.0 * rho * fr + r2 * frr,
+    dcv = -tj * frtt
+    return (f - tj * ft, r2 * fr, g, fr - tj * frt, 2.0 * rho * fr + r2 * frr,
             (dp_t * cv - p_t * dcv) / (cv * cv))
 
 
 @njit(cache=True)
-def _state(params, rho, e):
-    """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ) at (ρ, E); below the cold edge (E < E_0(ρ)) the Mie–Grüneisen
-    continuation P = P_0 + Γρ_0 (E − E_0) (module doc)."""
-    e0, p0, g, de0, dp0, dg = _cold(params, rho)
+def _state_on_grid(params, rho, e):
+    """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ) at (ρ, E), ρ on the density grid: the interpolant between the
+    edge isotherms, the Mie–Grüneisen continuation P = P_j + Γρ_j (E − E_j) beyond them."""
+    e0, p0, g, de0, dp0, dg = _isotherm(params, rho, 0)
     if e < e0:
         return p0 + g * (e - e0), dp0 + dg * (e - e0) - g * de0, g
+    e1, p1, g1, de1, dp1, dg1 = _isotherm(params, rho, n_t(params) - 1)
+    if e > e1:
+        return p1 + g1 * (e - e1), dp1 + dg1 * (e - e1) - g1 * de1, g1
     t = solve_temperature(params, E_TARGET, rho, e)
     _, fr, _, frr, frt, ftt = free_energy(params, rho, t)
     r2 = rho * rho
@@ -288,6 +296,19 @@ def _state(params, rho, e):
     de_drho_t = fr - t * frt
     dp_de = p_t / cv
     return p, dp_drho_t - dp_de * de_drho_t, dp_de
+
+
+@njit(cache=True)
+def _state(params, rho, e):
+    """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ) at (ρ, E) with the continuations of the module doc; NaN only
+    for a NaN input."""
+    nr = n_rho(params)
+    lo = params[EOS_NPARAM]
+    hi = params[EOS_NPARAM + nr - 1]
+    rc = min(max(rho, lo), hi)
+    p, dp_drho, dp_de = _state_on_grid(params, rc, e)
+    # beyond the density grid: linear in ρ at fixed E from its edge
+    return p + dp_drho * (rho - rc), dp_drho, dp_de
 
 
 @njit(cache=True)
@@ -311,6 +332,17 @@ def sound_speed_squared(params, rho, e):
 
 
 @njit(cache=True)
+def inside(params, rho, e):
+    """Whether (ρ, E) is inside the table as far as the solver's check goes: ρ on the density
+    grid and E ≤ Ẽ(ρ, T_last) (below the first isotherm is the cold continuation)."""
+    nr = n_rho(params)
+    if not (params[EOS_NPARAM] <= rho <= params[EOS_NPARAM + nr - 1]):
+        return False
+    e1, _, _, _, _, _ = _isotherm(params, rho, n_t(params) - 1)
+    return e <= e1
+
+
+@njit(cache=True)
 def temperature(params, rho, e):
     """T(ρ, E), eV."""
     return solve_temperature(params, E_TARGET, rho, e)
@@ -326,7 +358,7 @@ def energy_from_temperature(params, rho, t):
 @njit(cache=True)
 def energy_from_pressure(params, rho, p):
     """E(ρ, P): T from P̃(ρ, T) = P, then Ẽ(ρ, T) (the cold continuation below P_0(ρ)), erg/g."""
-    e0, p0, g, _, _, _ = _cold(params, rho)
+    e0, p0, g, _, _, _ = _isotherm(params, rho, 0)
     if p < p0:
         return e0 + (p - p0) / g
     t = solve_temperature(params, P_TARGET, rho, p)

@@ -103,24 +103,16 @@ class TabulatedEos(_EosMethods):
         return tab.free_energy(self.packed, float(rho), float(t))
 
     def check(self, material: str, rho: float, e: float) -> None:
-        """Raise `TableRangeError` if (ρ, E) lies outside the table (names `material`)."""
+        """Raise `TableRangeError` (naming `material`) if (ρ, E) lies outside the table: ρ off
+        the density grid or E above the last isotherm (below the first is the cold
+        continuation, `tabulated`)."""
         t = self.table
         if not t.rho[0] <= rho <= t.rho[-1]:
             raise TableRangeError(material, "density", rho, (t.rho[0], t.rho[-1]), "g/cm³")
         e_hi = float(self.energy_from_temperature(rho, t.t[-1]))
-        if not e <= e_hi:  # below the first isotherm: the cold continuation (`tabulated`)
+        if not e <= e_hi:
             raise TableRangeError(material, f"specific energy (at density {rho:.6g} g/cm³)", e,
                                   (-math.inf, e_hi), "erg/g")
-
-    def check_pressure(self, material: str, rho: float, p: float) -> None:
-        """As `check` for a state given by (ρ, P)."""
-        t = self.table
-        if not t.rho[0] <= rho <= t.rho[-1]:
-            raise TableRangeError(material, "density", rho, (t.rho[0], t.rho[-1]), "g/cm³")
-        p_hi = float(self.pressure(rho, self.energy_from_temperature(rho, t.t[-1])))
-        if not p <= p_hi:
-            raise TableRangeError(material, f"pressure (at density {rho:.6g} g/cm³)", p,
-                                  (-math.inf, p_hi), "dyne/cm²")
 
     def consistency(self) -> float:
         """Largest |P̃ − P_file| / max|P_file| at the nodes: how far the file's P is from the

@@ -12,7 +12,7 @@ from hydro.solver import boundaries as bnd
 from hydro.solver import diagnostics as diag
 from hydro.solver import initial
 from hydro.solver import layout as L
-from hydro.solver.eos_table import table_reason
+from hydro.solver.eos_table import check_tables
 from hydro.solver.eos_update import eos_update
 from hydro.solver.errors import SolverError
 from hydro.solver.inflow import Inflow, InflowProfile
@@ -218,13 +218,12 @@ class Simulation:
         s, m, st = self.state, self.mesh, self.stats
         eos_update(self.eos_id, self.eos_params, s.density0, s.energy0, s.pressure,
                    s.soundspeed, m.nr, m.nz)
+        check_tables(self.scene, st.steps, st.time, None, s.density0, s.energy0, None)
         code = diag.first_bad_cell(s.density0, s.energy0, s.pressure, s.soundspeed, s.vel_r0,
                                    s.vel_z0, m.nr, m.nz, self._cell)
         if code != diag.OK:
-            cell = (int(self._cell[0]), int(self._cell[1]))
-            raise SolverError(st.steps, st.time, cell,
-                              table_reason(self.scene, None, s.density0, s.energy0, None, cell)
-                              or diag.REASONS[code])
+            raise SolverError(st.steps, st.time, (int(self._cell[0]), int(self._cell[1])),
+                              diag.REASONS[code])
 
     def advance_to(self, t_target: float, on_step=None) -> None:
         """Step until the simulated time reaches `t_target` (s); `on_step(dt)` after each step."""

@@ -29,7 +29,7 @@ from hydro.solver import initial
 from hydro.solver import layout as L
 from hydro.solver.alpha_remap import alpha_fluxes_r, alpha_fluxes_z, alpha_from_mass, alpha_mass
 from hydro.solver.driver import Simulation
-from hydro.solver.eos_table import table_reason
+from hydro.solver.eos_table import check_tables
 from hydro.solver.eos_update import eos_update_present
 from hydro.solver.errors import SolverError
 from hydro.solver.free_surface import free_surface_nodes, receding_nodes
@@ -312,14 +312,13 @@ class MultiMaterialSimulation(Simulation):
         s, ms, m, st = self.state, self.mat, self.mesh, self.stats
         self._mix(ms.frac0, ms.rho0, ms.ener0, s.density0, s.energy0)
         self._tension()
+        check_tables(self.scene, st.steps, st.time, ms.frac0, ms.rho0, ms.ener0, ms.alpha0)
         code = first_bad_cell_mixed(ms.frac0, ms.rho0, ms.ener0, ms.mat_pressure,
                                     ms.mat_soundspeed, s.vel_r0, s.vel_z0, self.n, m.nr, m.nz,
                                     self._cell)
         if code != diag.OK:
-            cell = (int(self._cell[0]), int(self._cell[1]))
-            raise SolverError(st.steps, st.time, cell,
-                              table_reason(self.scene, ms.frac0, ms.rho0, ms.ener0, ms.alpha0,
-                                           cell) or REASONS[code])
+            raise SolverError(st.steps, st.time, (int(self._cell[0]), int(self._cell[1])),
+                              REASONS[code])
 
     def fields(self) -> dict[str, np.ndarray]:
         """Interior cell fields at the current time: the bulk ones of `Simulation.fields`
