@@ -25,7 +25,8 @@ def _aluminium() -> MieGruneisen:
 def _table(path, n: int, rho_hi: float = 4.8) -> dict:
     al = _aluminium()
     write_sesame(path, tabulate(al, grid_through(al.rho0, 2.0, rho_hi, n),
-                                np.geomspace(0.003, 3.0, n), material_id=3719))
+                                grid_through(al.t0, 0.003, 3.0, n, geometric=True),
+                                material_id=3719))
     return {"model": "table", "path": str(path), "material_id": 3719}
 
 

@@ -116,6 +116,17 @@ def test_interpolation_error_falls_at_fifth_order_or_faster():
     assert math.log2(e1 / e2) >= 4.5
 
 
+def test_grid_through_puts_the_reference_state_on_a_node():
+    rho = grid_through(AL.rho0, 2.0, 4.8, 24)
+    t = grid_through(AL.t0, 0.003, 3.0, 24, geometric=True)
+    assert AL.rho0 in rho and AL.t0 in t
+    assert rho[0] <= 2.0 and rho[-1] >= 4.8 and t[0] <= 0.003 * (1 + 1e-12)
+    np.testing.assert_allclose(np.diff(np.log(t)), np.log(t[1] / t[0]), rtol=1e-9)
+    eos = TabulatedEos(tabulate(AL, rho, t))
+    # the reference state (ρ0, E = 0) is a node: P = 0 to round-off (~1e-16 of K0)
+    assert abs(float(eos.pressure(AL.rho0, 0.0))) < 1e-14 * AL.bulk_modulus
+
+
 def test_monotone_where_the_data_are(al16):
     """Mie–Grüneisen aluminium: P increases with ρ at fixed T and E with T at fixed ρ (data
     monotone); the interpolant keeps it on a sampling 20 × finer than the table."""

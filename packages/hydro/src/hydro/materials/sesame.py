@@ -256,9 +256,16 @@ def tabulate(eos, rho: np.ndarray, t: np.ndarray, material_id: int = 0) -> Sesam
     return SesameTable(material_id=material_id, rho=rho, t=t, p=p, e=e, **ref)
 
 
-def grid_through(x0: float, lo: float, hi: float, n: int) -> np.ndarray:
-    """A uniform grid of about n points over [lo, hi] that has x0 as a node (lo < x0 < hi): the
-    Mie–Grüneisen kink at ρ0 then lies on a node (`table_build`)."""
+def grid_through(x0: float, lo: float, hi: float, n: int, geometric: bool = False) -> np.ndarray:
+    """A grid of about n points covering [lo, hi] with x0 as a node (lo < x0 < hi), uniform or
+    (`geometric`, lo > 0) uniform in ln x. For a Mie–Grüneisen solid put ρ0 on a ρ node (its
+    reference curve's kink, `table_build`) and T0 on a T node: the reference state (ρ0, E = 0)
+    is then a node, where the table is exact, so P = 0 there to round-off (the P–α update and
+    its sound-speed blend act on pressures of 1e-4 Pe around it)."""
+    if geometric:
+        grid = np.exp(grid_through(math.log(x0), math.log(lo), math.log(hi), n))
+        grid[np.argmin(np.abs(grid - x0))] = x0  # exactly, not exp(log(x0))
+        return grid
     h = (hi - lo) / (n - 1)
     below = math.ceil((x0 - lo) / h - 1e-9)
     above = math.ceil((hi - x0) / h - 1e-9)
