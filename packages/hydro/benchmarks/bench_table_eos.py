@@ -4,9 +4,9 @@ Run as `python packages/hydro/benchmarks/bench_table_eos.py [--quick]`; prints m
 (the numbers of docs/materials.md, "Tabulated EoS").
 
 The aluminium of the scenes is tabulated by the writer (`hydro.materials.tabulate`, written to
-and read back from a Sesame file, so the reader is in the loop) at two resolutions, NR = NT = N
-and 2N: ρ uniform over [2.0, 4.8] g/cm³ with ρ0 a node, T geometric over [0.003, 3] eV with
-T0 a node (`grid_through`; so the reference state is a node). Then
+and read back from a Sesame file, so the reader is in the loop) at NR = NT = 24, 48 and 96:
+ρ uniform over [2.0, 4.8] g/cm³ with ρ0 a node, T geometric over [0.003, 3] eV with T0 a
+node (`grid_through`; so the reference state is a node). Then
 
 * the interpolation error itself: max |P̃ − P| / K0 and max |c̃²/c² − 1| over 2000 random
   states inside the table, and the orders log2(e_N / e_2N);
@@ -22,12 +22,14 @@ T0 a node (`grid_through`; so the reference state is a node). Then
 The run-to-run differences have a floor that is not the table's: the solver is not an exactly
 continuous function of its inputs late in the flyer run (docs/solver.md), so a change of the
 EoS by 1e-12 already moves the field there. `--floor` measures it: the analytic aluminium
-with cs changed by a relative 1e-12.
+with cs changed by a relative 1e-12, 1e-9 and 1e-6 (a smooth map would answer in proportion;
+a map with jumps answers with a floor that grows with how many jumps the change crosses).
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import tempfile
 import time
 import tomllib
@@ -35,10 +37,11 @@ from pathlib import Path
 
 import numpy as np
 
-N_TABLE = (24, 48)
+N_TABLE = (24, 48, 96)
 RHO_RANGE = (2.0, 4.8)  # g/cm³
 T_RANGE = (0.003, 3.0)  # eV
 FLYER_TIMES = (4.0e-6, 8.0e-6, 12.0e-6)  # s
+FLOOR_STEPS = (1.0e-12, 1.0e-9, 1.0e-6)  # relative changes of cs for the noise floor
 
 
 def aluminium():
@@ -143,8 +146,10 @@ def main() -> None:
         rows = interpolation_errors(al, paths)
         for n, ep, ec in rows:
             print(f"| {n} × {n} | {ep:.2e} | {ec:.2e} |")
-        print(f"| order | {np.log2(rows[0][1] / rows[1][1]):.2f} | "
-              f"{np.log2(rows[0][2] / rows[1][2]):.2f} |\n")
+        for a, b in itertools.pairwise(rows):
+            print(f"| order {a[0]} → {b[0]} | {np.log2(a[1] / b[1]):.2f} | "
+                  f"{np.log2(a[2] / b[2]):.2f} |")
+        print()
 
         print("### Impedance match, steel on aluminium at 5e5 cm/s\n")
         print("| aluminium | P (dyne/cm²) | up (cm/s) | rel. diff P |")
@@ -170,7 +175,7 @@ def main() -> None:
         weight = r[None, :]  # cylindrical volume ∝ r Δr Δz (uniform cells)
         cases = [(f"table {n}", table_eos_spec(p), 1.0) for n, p in paths.items()]
         if args.floor:
-            cases.append(("analytic, cs × (1 + 1e-12)", None, 1.0 + 1.0e-12))
+            cases += [(f"analytic, cs × (1 + {d:g})", None, 1.0 + d) for d in FLOOR_STEPS]
         head = " | ".join(f"L1 at {t * 1e6:g} µs" for t in FLYER_TIMES)
         print(f"| aluminium | {head} | wall (s) |")
         print("|---|" + "---|" * len(FLYER_TIMES) + "---|")
