@@ -127,6 +127,31 @@ def test_grid_through_puts_the_reference_state_on_a_node():
     assert abs(float(eos.pressure(AL.rho0, 0.0))) < 1e-14 * AL.bulk_modulus
 
 
+def test_consistency_measures_a_tables_own_inconsistency(al16):
+    """P made inconsistent with E by a factor 1 + ε above the first isotherm: the measure
+    sees ~ε (relative to max |P|); the consistent table's measure is its differentiation
+    error, far below."""
+    table = al16.table
+    eps = 1e-3
+    p = table.p.copy()
+    p[1:] *= 1.0 + eps
+    bad = TabulatedEos(SesameTable(1, table.rho, table.t, p, table.e))
+    assert bad.consistency() > 0.1 * eps
+    assert al16.consistency() < 0.01 * bad.consistency()
+
+
+def test_pressure_and_sound_speed_are_continuous_across_a_density_node(al16):
+    """The two cells beside a node give the same P and c² there (F̃ ∈ C²): the one-sided
+    increments of P agree (P ≈ 1 dyne/cm² of round-off against 4e4 per side)."""
+    r_node = al16.table.rho[9]
+    e = float(AL.energy_from_temperature(r_node, 0.1))
+    d = 1e-7
+    below, at, above = (float(al16.pressure(r_node + k * d, e)) for k in (-1, 0, 1))
+    assert above - at == pytest.approx(at - below, rel=1e-3)
+    c2 = [float(al16.sound_speed_squared(r_node + k * 1e-12, e)) for k in (-1, 1)]
+    assert c2[0] == pytest.approx(c2[1], rel=1e-9)
+
+
 def test_monotone_where_the_data_are(al16):
     """Mie–Grüneisen aluminium: P increases with ρ at fixed T and E with T at fixed ρ (data
     monotone); the interpolant keeps it on a sampling 20 × finer than the table."""

@@ -28,8 +28,8 @@ interpolant itself has no switches.
 If the data are exactly thermodynamically consistent (a table written from an analytic model)
 the nodal values are those of the model's F to the accuracy above; for a real table, whose P and
 E are consistent only to its own accuracy, F is the fit that matches E everywhere and P on the
-first isotherm, and P̃ elsewhere differs from the file's P by the file's inconsistency
-(`TabulatedEos.consistency` reports the largest difference at the nodes).
+first isotherm, and the F it implies differs from the file's P by the file's inconsistency
+(`consistency`, `TabulatedEos.consistency`, measures it through the Maxwell relation).
 """
 
 from __future__ import annotations
@@ -129,3 +129,14 @@ def node_data(rho: np.ndarray, t: np.ndarray, p: np.ndarray, e: np.ndarray) -> n
     f_t = f_t + s0
     f_tt = -e_t / t[:, None]
     return np.stack([f, f_t, f_tt, g, g_t, g_tt, *along_rho], axis=-1)
+
+
+def consistency(rho: np.ndarray, t: np.ndarray, p: np.ndarray, e: np.ndarray) -> float:
+    """max |ρ² ∂E/∂ρ|_T − (P − T ∂P/∂T|_ρ)| / max |P| over the nodes: the Maxwell relation
+    that a P and an E derived from one F satisfy, with the derivatives of the data (7-node
+    stencils). Zero to the differentiation error for consistent data, the size of the data's
+    own inconsistency otherwise."""
+    e_rho = derivative(rho, e.T, 1).T
+    p_t = derivative(t, p, 1)
+    lhs = rho[None, :] ** 2 * e_rho
+    return float(np.abs(lhs - (p - t[:, None] * p_t)).max() / np.abs(p).max())

@@ -23,7 +23,7 @@ from hydro.materials import layout as L
 from hydro.materials import tabulated as tab
 from hydro.materials.parameters import _EosMethods
 from hydro.materials.sesame import SesameTable, read_sesame
-from hydro.materials.table_build import node_data
+from hydro.materials.table_build import consistency, node_data
 
 
 class TableRangeError(ValueError):
@@ -115,15 +115,11 @@ class TabulatedEos(_EosMethods):
                                   (-math.inf, e_hi), "erg/g")
 
     def consistency(self) -> float:
-        """Largest |P̃ − P_file| / max|P_file| at the nodes: how far the file's P is from the
-        P = ρ² ∂F/∂ρ of the F fitted to its E (round-off for a consistent table)."""
+        """How far the file's P and E are from deriving from one F: the Maxwell relation
+        ρ² ∂E/∂ρ|_T = P − T ∂P/∂T|_ρ at the nodes (`table_build.consistency`; relative to
+        max |P|)."""
         t = self.table
-        worst = 0.0
-        for j, temp in enumerate(t.t):
-            for i, rho in enumerate(t.rho):
-                _, fr, _, _, _, _ = self.free_energy(rho, temp)
-                worst = max(worst, abs(rho * rho * fr - t.p[j, i]))
-        return worst / float(np.abs(t.p).max())
+        return consistency(t.rho, t.t, t.p, t.e)
 
 
 def stack_eos_params(materials) -> np.ndarray:
