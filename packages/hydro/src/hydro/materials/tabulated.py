@@ -168,6 +168,40 @@ def free_energy(params, rho, t):
 
 
 @njit(cache=True, inline="always")
+def _edge(params, rho, j):
+    """(F, F_T, F_TT, F_ρ, F_ρT, F_ρTT, F_ρρ, F_ρρT) at (ρ, T_j) on the isotherm of node j:
+    only the ρ-direction basis enters there. NaN outside the density grid."""
+    nr = n_rho(params)
+    ro = EOS_NPARAM
+    do = ro + nr + n_t(params)
+    i = _cell(params, ro, nr, rho)
+    if i < 0:
+        nan = math.nan
+        return nan, nan, nan, nan, nan, nan, nan, nan
+    hx = params[ro + i + 1] - params[ro + i]
+    bx = _basis((rho - params[ro + i]) / hx, hx)
+    f = ft = ftt = fr = frt = frtt = frr = frrt = 0.0
+    for a in range(2):
+        base = do + 9 * (j * nr + i + a)
+        for p in range(3):
+            c0 = params[base + 3 * p]
+            c1 = params[base + 3 * p + 1]
+            c2 = params[base + 3 * p + 2]
+            w0 = bx[9 * a + 3 * p]
+            w1 = bx[9 * a + 3 * p + 1]
+            w2 = bx[9 * a + 3 * p + 2]
+            f += c0 * w0
+            ft += c1 * w0
+            ftt += c2 * w0
+            fr += c0 * w1
+            frt += c1 * w1
+            frtt += c2 * w1
+            frr += c0 * w2
+            frrt += c1 * w2
+    return f, ft, ftt, fr, frt, frtt, frr, frrt
+
+
+@njit(cache=True, inline="always")
 def _target(which, rho, t, f, fr, ft):
     if which == E_TARGET:
         return f - t * ft
@@ -176,9 +210,9 @@ def _target(which, rho, t, f, fr, ft):
 
 @njit(cache=True)
 def _node_value(params, which, rho, j):
-    """E or P of the interpolant at (ρ, T_j)."""
+    """E or P of the interpolant at (ρ, T_j) (on a node's isotherm only the ρ-basis enters)."""
     t = params[EOS_NPARAM + n_rho(params) + j]
-    f, fr, ft, _, _, _ = free_energy(params, rho, t)
+    f, ft, _, fr, _, _, _, _ = _edge(params, rho, j)
     return _target(which, rho, t, f, fr, ft)
 
 
@@ -235,37 +269,11 @@ def solve_temperature(params, which, rho, x):
 
 
 @njit(cache=True)
-def _edge(params, rho, j):
-    """D^{p,q}F at (ρ, T_j) on the isotherm of node j: 9 values, index 3p + q (p ≤ 2 in ρ,
-    q ≤ 2 in T); only the ρ-direction basis enters there. NaN outside the density grid."""
-    nr = n_rho(params)
-    ro = EOS_NPARAM
-    do = ro + nr + n_t(params)
-    i = _cell(params, ro, nr, rho)
-    out = [math.nan] * 9
-    if i < 0:
-        return out
-    hx = params[ro + i + 1] - params[ro + i]
-    bx = _basis((rho - params[ro + i]) / hx, hx)
-    for k in range(9):
-        out[k] = 0.0
-    for a in range(2):
-        base = do + 9 * (j * nr + i + a)
-        for p in range(3):
-            for q in range(3):
-                c = params[base + 3 * p + q]
-                for d in range(3):
-                    out[3 * d + q] += c * bx[9 * a + 3 * p + d]
-    return out
-
-
-@njit(cache=True)
 def _isotherm(params, rho, j):
     """(E_j, P_j, Γρ_j, dE_j/dρ, dP_j/dρ, dΓρ_j/dρ) on the isotherm of node j (0: the cold
     edge, NT − 1: the hot edge): E_j = F − T_j F_T, P_j = ρ² F_ρ, Γρ_j = ∂P/∂E|_ρ = P_T/C_v."""
     tj = params[EOS_NPARAM + n_rho(params) + j]
-    d = _edge(params, rho, j)
-    f, ft, ftt, fr, frt, frtt, frr, frrt = d[0], d[1], d[2], d[3], d[4], d[5], d[6], d[7]
+    f, ft, ftt, fr, frt, frtt, frr, frrt = _edge(params, rho, j)
     r2 = rho * rho
     cv = -tj * ftt
     p_t = r2 * frt
