@@ -134,8 +134,8 @@ def stack_eos_params(materials) -> np.ndarray:
 
 
 def explain(name: str, material, rho: float, e: float, alpha: float = 1.0) -> str | None:
-    """Why a table material's state (ρ, E, α) gave NaN: the `TableRangeError` text, or None if
-    the material is not tabulated or the state is inside its table."""
+    """Why a table material's state (ρ, E, α) is outside its table: the `TableRangeError`
+    text, or None if the material is not tabulated or the state is inside its table."""
     if not isinstance(material.eos, TabulatedEos):
         return None
     try:
