@@ -56,3 +56,23 @@ def test_a_state_outside_the_table_stops_the_run_naming_it(tmp_path):
     with pytest.raises(SolverError, match=r"in cell .*: material 'aluminum': density "
                                           r"3\.\d+ g/cm³ outside its table \[1\.98"):
         _impact(_table(tmp_path / "short.ses", 24, rho_hi=3.5))
+
+
+def test_single_material_table_at_its_reference_state_stays_at_rest(tmp_path):
+    """One tabulated material filling the grid (the single-material path): at (ρ0, E = 0), a
+    node of the table, P = 0 to round-off, so nothing moves."""
+    from hydro.scene import scene_from_document
+
+    doc = {
+        "grid": {"nr": 1, "nz": 20, "r": [0.0, 0.05], "z": [0.0, 1.0], "geometry": "planar"},
+        "time": {"end": 2.0e-7},
+        "materials": {"aluminum": {"eos": _table(tmp_path / "a.ses", 24)}},
+        "regions": [{"name": "block", "material": "aluminum", "r": [0.0, 1.0], "z": [0.0, 1.0]}],
+        "boundaries": {"r_min": "reflect", "r_max": "reflect", "z_min": "reflect",
+                       "z_max": "reflect"},
+        "output": {"fields": ["pressure", "velocity_z"]},
+    }
+    ds = run(scene_from_document(doc))
+    k0 = _aluminium().bulk_modulus
+    assert np.abs(ds.pressure.values[-1]).max() < 1e-14 * k0
+    assert np.abs(ds.velocity_z.values[-1]).max() < 1e-14 * _aluminium().cs
