@@ -169,36 +169,77 @@ class MultiMaterialSimulation(Simulation):
 
     # ---- one step -------------------------------------------------------------------------
     def step(self, t_target: float) -> float:
-        """Advance one step, not past `t_target` (s); returns the step taken (s)."""
-        s, ms, m, nr, nz, bc, n = self.state, self.mat, self.mesh, self.mesh.nr, self.mesh.nz, \
-            self.bc, self.n
+        """Advance one step, not past `t_target` (s); returns the step taken (s). The phases
+        of docs/solver.md "One time step", each a method below."""
         self._halo_start()
+        self._viscosity()
+        dt, dt_allowed = self._timestep(t_target)
+        self._lagrange_start()
+        self._pdv(dt, predictor=True)
+        self._accelerate(dt)
+        self._pdv(dt, predictor=False)
+        self._fluxes(dt)
+        r_first = self.stats.steps % 2 == 0
+        self._sweep(along_r=r_first, first=True)
+        self._sweep(along_r=not r_first, first=False)
+        self._finish(dt, dt_allowed)
+        return dt
+
+    def _viscosity(self) -> None:
+        """Artificial viscosity of the start state (`viscosity`), with its halo."""
+        s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
         directional_viscosity(s.vel_r0, s.vel_z0, s.density0, s.soundspeed, s.viscosity,
                               s.visc_r, s.visc_z, L.Q_QUADRATIC, L.Q_LINEAR, nr, nz)
         for q in (s.viscosity, s.visc_r, s.visc_z):
             bnd.halo_cells(q, nr, nz, bc)
-        dt, dt_allowed = self._timestep(t_target)
+
+    def _lagrange_start(self) -> None:
+        """P^n of the porous materials, the free-surface nodes of the sides and the pure /
+        mixed classification, for the Lagrangian phase."""
+        s, ms, m, bc = self.state, self.mat, self.mesh, self.bc
         for i in self.porous:
             ms.pres_old[i][:] = ms.mat_pressure[i]  # P^n, consistent with α^n (`_check`)
-        free = receding_nodes(s.vel_r0, s.vel_z0, s.density0, m.volume, bc, self.vacuum,
-                              self.free_nodes, nr, nz)
-        classify(ms.frac0, n, ms.owner)
+        self._free = receding_nodes(s.vel_r0, s.vel_z0, s.density0, m.volume, bc, self.vacuum,
+                                    self.free_nodes, m.nr, m.nz)
+        classify(ms.frac0, self.n, ms.owner)
+
+    def _pdv(self, dt: float, predictor: bool) -> None:
+        """PdV work of every material (`mixed_lagrange.pdv_mixed`) and the strength's: the
+        predictor over dt/2 with the start velocities, then each material's EoS and the P–α
+        update to the half step; the corrector over dt with the mean of both velocities,
+        then α^{n+1} of the Lagrangian state (its P and c come from `_check` after the remap)."""
+        s, ms, m, n = self.state, self.mat, self.mesh, self.n
         work = (ms.owner, ms.change, ms.strain_r, ms.strain_z)
-        pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
-                  ms.ener0, ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z,
-                  m.volume, m.area_r, m.area_z, m.dr, self.ref_density, *work, ms.frac1,
-                  ms.rho1, ms.ener1, n, nr, nz)
-        if self.strength is not None:  # before the EoS: its work is in E_m
-            self.strength.predictor(s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
-                                    ms.ener1, m, bc)
-        self._mix(ms.frac1, ms.rho1, ms.ener1, s.density1, s.energy1, update_alpha=True)
-        bnd.halo_cells(s.pressure, nr, nz, bc)
+        if predictor:
+            pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
+                      ms.ener0, ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r,
+                      s.visc_z, m.volume, m.area_r, m.area_z, m.dr, self.ref_density, *work,
+                      ms.frac1, ms.rho1, ms.ener1, n, m.nr, m.nz)
+            if self.strength is not None:  # before the EoS: its work is in E_m
+                self.strength.predictor(s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
+                                        ms.ener1, m, self.bc)
+            self._mix(ms.frac1, ms.rho1, ms.ener1, s.density1, s.energy1, update_alpha=True)
+            bnd.halo_cells(s.pressure, m.nr, m.nz, self.bc)
+            return
+        pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0, ms.rho0, ms.ener0,
+                  ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z, m.volume,
+                  m.area_r, m.area_z, m.dr, self.ref_density, *work, ms.frac1, ms.rho1,
+                  ms.ener1, n, m.nr, m.nz)
+        if self.strength is not None:
+            self.strength.corrector(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0,
+                                    ms.rho0, ms.ener1, m)
+        self._porous_update(ms.frac1, ms.rho1, ms.ener1, with_state=False)
+
+    def _accelerate(self, dt: float) -> None:
+        """u^{n+1} of the nodes: pressure and viscosity forces (`lagrange_directional`), the
+        strength's, the free-surface nodes of the sides (`free_surface`), then the node halo."""
+        s, m, nr, nz, bc = self.state, self.mesh, self.mesh.nr, self.mesh.nz, self.bc
         accelerate_directional(dt, s.density0, m.volume, s.pressure, s.visc_r, s.visc_z,
                                m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                                nr, nz)
         if self.strength is not None:
             self.strength.forces(dt, s.density0, m, s.vel_r1, s.vel_z1)
-        if free:  # receding boundary nodes of outflow sides: vacuum beyond (`free_surface`)
+        if self._free:  # boundary nodes with vacuum beyond (`free_surface`)
             with_stress = self.strength is not None
             free_surface_nodes(dt, self.free_nodes, s.density0, m.volume, s.pressure, s.visc_r,
                                s.visc_z, self.strength.cell if with_stress else self._no_stress,
@@ -206,30 +247,25 @@ class MultiMaterialSimulation(Simulation):
                                s.vel_r1, s.vel_z1, nr, nz)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
-        pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0, ms.rho0, ms.ener0,
-                  ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z, m.volume,
-                  m.area_r, m.area_z, m.dr, self.ref_density, *work, ms.frac1, ms.rho1,
-                  ms.ener1, n, nr, nz)
-        if self.strength is not None:
-            self.strength.corrector(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0,
-                                    ms.rho0, ms.ener1, m)
-        # α^{n+1} of the Lagrangian state; its P and c come from `_check` after the remap
-        self._porous_update(ms.frac1, ms.rho1, ms.ener1, with_state=False)
+
+    def _fluxes(self, dt: float) -> None:
+        """Face volume fluxes of the step (`remap.volume_fluxes`) and the work and impulse of
+        the sides (`diagnostics`)."""
+        s, m = self.state, self.mesh
         volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                       s.vol_flux_r, s.vol_flux_z)
         diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
                                          s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr,
-                                         self.free_nodes, nr, nz, self.stats.boundary)
-        r_first = self.stats.steps % 2 == 0
-        self._sweep(along_r=r_first, first=True)
-        self._sweep(along_r=not r_first, first=False)
+                                         self.free_nodes, m.nr, m.nz, self.stats.boundary)
+
+    def _finish(self, dt: float, dt_allowed: float) -> None:
+        """Swap the time levels, count the step, and the end-of-step EoS, cutoff and check."""
         self._swap_time_levels()
-        ms.swap()
+        self.mat.swap()
         if self.strength is not None:
             self.strength.swap()
         self._record(dt, dt_allowed)
         self._check()
-        return dt
 
     def _halo_materials(self) -> None:
         ms, nr, nz, bc = self.mat, self.mesh.nr, self.mesh.nz, self.bc
