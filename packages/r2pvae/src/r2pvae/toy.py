@@ -8,10 +8,13 @@ parameter, partly overlapping so the posterior is correlated). The exact posteri
     μ_θ = m + s ⊙ μ_u,           Σ_θ = diag(s) Σ_u diag(s).
 
 Blob amplitudes are solved for so that the exact marginal posterior stds of u are
-``std_range`` (linearly spaced from its first to its second value), overlaps included.
-``std_range=(s, s)`` gives every parameter the same posterior std: the σ-VAE's decoder noise
-σ* is one scalar shared by all (z-scored) outputs, so a toy whose stds differ a lot measures
-that design limit on the best-determined parameter rather than how well training converged.
+``std_range`` (linearly or geometrically spaced from its first to its second value), overlaps
+included. ``std_range=(s, s)`` gives every parameter the same posterior std: the paper σ-VAE's
+decoder noise σ* is one scalar shared by all (z-scored) outputs, so a toy whose stds differ a lot
+measures that design limit on the best-determined parameter rather than how well training
+converged. :func:`unequal_width_problem` is such a toy on purpose: exact stds 0.08 … 0.9 prior
+stds (11 × apart), with posterior correlations up to 0.69, for the estimators whose widths are
+per parameter (:mod:`r2pvae.modules`).
 """
 
 from __future__ import annotations
@@ -89,7 +92,7 @@ def _solve_amplitudes(phi: np.ndarray, noise_std: float, target: np.ndarray) -> 
 
 def make_problem(shape: tuple[int, int] = (32, 32), dim: int = 9, noise_std: float = 1.0,
                  std_range: tuple[float, float] = (0.25, 0.7), width: float | None = None,
-                 seed: int = 0) -> LinearGaussianProblem:
+                 seed: int = 0, spacing: str = "linear") -> LinearGaussianProblem:
     """Build the toy problem; prior box = the aluminium box (centre, quarter width) when D = 9.
 
     Args:
@@ -97,20 +100,40 @@ def make_problem(shape: tuple[int, int] = (32, 32), dim: int = 9, noise_std: flo
         noise_std: σ_n, the pixel noise. std_range: exact marginal posterior stds of u, each in
             (0, 1) (first and last, linearly spaced). width: blob std in pixels (0.22 min(H, W)
             by default); narrower blobs overlap less, so the posterior is less correlated.
-        seed: jitter of the blob centres.
+        seed: jitter of the blob centres. spacing: ``linear`` or ``geometric`` spacing of the
+            exact stds between the two ends of ``std_range``.
     """
     if not 0.0 < min(std_range) <= max(std_range) < 1.0:
         raise ValueError(f"std_range: {std_range} must lie in (0, 1) (prior std of u is 1)")
+    spaced = {"linear": np.linspace, "geometric": np.geomspace}
+    if spacing not in spaced:
+        raise ValueError(f"spacing: unknown {spacing!r}, expected linear | geometric")
     rng = np.random.default_rng(seed)
     width = width if width is not None else 0.22 * min(shape)
     phi = _blobs(shape, dim, width, rng)
-    amp = _solve_amplitudes(phi, noise_std, np.linspace(std_range[0], std_range[1], dim))
+    amp = _solve_amplitudes(phi, noise_std, spaced[spacing](std_range[0], std_range[1], dim))
     if dim == len(PARAMETER_NAMES):
         lo, hi = np.array([AL_2024_RANGES[p] for p in PARAMETER_NAMES]).T
         mean, std = 0.5 * (lo + hi), 0.25 * (hi - lo)
     else:
         mean, std = np.linspace(-2.0, 3.0, dim), np.linspace(0.5, 2.0, dim)
     return LinearGaussianProblem(phi * amp, mean, std, noise_std, tuple(shape))
+
+
+def unequal_width_problem(shape: tuple[int, int] = (16, 16), seed: int = 0
+                          ) -> LinearGaussianProblem:
+    """Nine parameters whose exact posterior stds are 0.08 … 0.9 prior stds (geometric, 11 ×
+    apart), blobs of 0.2 · H px: four pairs with exact |correlation| ≥ 0.5 (up to 0.69 at
+    16 × 16, seed 0). The calibration toy of the per-parameter estimators."""
+    return make_problem(shape=shape, dim=9, std_range=(0.08, 0.9), width=0.2 * shape[0],
+                        seed=seed, spacing="geometric")
+
+
+def exact_correlation(problem: LinearGaussianProblem) -> np.ndarray:
+    """The exact posterior correlation matrix (D, D); the same for every image."""
+    _, cov = problem.posterior_u(np.zeros((1, problem.A.shape[0])))
+    sd = np.sqrt(np.diag(cov))
+    return cov / np.outer(sd, sd)
 
 
 class ToyDataset(Dataset):
