@@ -14,10 +14,14 @@ with respect to σ vanishes at σ² = MSE (envelope theorem), so both give the s
 softclip offset δ ≈ e^{-(log σ* + 4)} makes them differ by a relative ≈ 2δ). Near the floor,
 the attached σ* also carries the gradient of the clipped D log σ* term, so the MSE keeps being
 pushed down consistently with the value being reported.
+
+The per-parameter σ-VAE (:func:`heteroscedastic_vae_loss`) replaces D log σ* + D/(2σ*²)·MSE_i by
+the Gaussian negative log-likelihood with the decoder's own σ_d(h, z) for each parameter.
 """
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import torch
@@ -60,3 +64,41 @@ def sigma_vae_loss(theta: torch.Tensor, theta_hat: torch.Tensor, mu: torch.Tenso
     kl_i = kl_standard_normal(mu, log_sigma)
     loss_i = d * log_sigma_star + d / 2.0 * mse_i * torch.exp(-2.0 * log_sigma_star) + kl_i
     return SigmaVAELoss(loss_i.mean(), mse, kl_i.mean(), log_sigma_star)
+
+
+def gaussian_nll(theta: torch.Tensor, mean: torch.Tensor, log_sigma: torch.Tensor
+                 ) -> torch.Tensor:
+    """−log N(θ; mean, diag σ²) per sample (nats), summed over the last dimension:
+    Σ_d [log σ_d + (θ_d − mean_d)² / (2 σ_d²) + ½ log 2π]."""
+    z2 = (theta - mean).square() * torch.exp(-2.0 * log_sigma)
+    return (log_sigma + 0.5 * z2 + 0.5 * math.log(2.0 * math.pi)).sum(-1)
+
+
+class HeteroscedasticVAELoss(NamedTuple):
+    """The batch loss and its parts (scalars): loss = NLL + KL (the negative ELBO, nats);
+    ``mse`` and ``mean_log_sigma`` (decoder log σ over batch and parameters) for logging."""
+
+    loss: torch.Tensor
+    nll: torch.Tensor
+    kl: torch.Tensor
+    mse: torch.Tensor
+    mean_log_sigma: torch.Tensor
+
+
+def heteroscedastic_vae_loss(theta: torch.Tensor, mean: torch.Tensor, log_sigma_dec: torch.Tensor,
+                             mu: torch.Tensor, log_sigma: torch.Tensor) -> HeteroscedasticVAELoss:
+    """Negative ELBO of the per-parameter σ-VAE, batch mean of
+    ``gaussian_nll(θ, mean, log σ_dec) + KL``.
+
+    Args:
+        theta, mean, log_sigma_dec: (B, D) z-scored truth, decoder mean and (softclipped)
+            decoder log σ. mu, log_sigma: (B, K) encoder outputs (softclipped log σ).
+
+    With every log σ_dec equal to one shared log σ the NLL part is the paper's
+    D log σ + D/(2σ²) · MSE_i plus a constant, and its minimum over σ is the paper's σ*.
+    """
+    nll_i = gaussian_nll(theta, mean, log_sigma_dec)
+    kl_i = kl_standard_normal(mu, log_sigma)
+    return HeteroscedasticVAELoss((nll_i + kl_i).mean(), nll_i.mean(), kl_i.mean(),
+                                  (theta - mean).square().mean().detach(),
+                                  log_sigma_dec.mean().detach())
