@@ -1,4 +1,8 @@
-"""Posterior samples in physical units from a trained σ-VAE checkpoint.
+"""Posterior samples in physical units from a trained checkpoint of any of the three estimators.
+
+``ESTIMATORS`` maps the kind a checkpoint names (``checkpoint["r2pvae_estimator"]``; absent in
+the paper σ-VAE's, which keeps its own module unchanged) to its LightningModule: ``sigma_vae``
+(the paper's, one σ*), ``sigma_vae_per_param`` (a σ per parameter) and ``flow``.
 
 >>> post = Posterior.from_checkpoint("r2p_noisy.ckpt")
 >>> x = post.prepare(raw)                 # raw: (B, C, nz, W) density (g/cm³) or transmission
@@ -18,8 +22,15 @@ import numpy as np
 import torch
 
 from r2pvae.data.normalization import normalize_input
+from r2pvae.modules.estimator import EstimatorModule
+from r2pvae.modules.flow_module import FlowModule
+from r2pvae.modules.sigma_per_param_module import SigmaPerParamVAEModule
 from r2pvae.modules.vae_module import VAEModule
 from r2pvae.parameters import PARAMETER_UNITS
+
+ESTIMATORS: dict[str, type] = {"sigma_vae": VAEModule,
+                               "sigma_vae_per_param": SigmaPerParamVAEModule,
+                               "flow": FlowModule}
 
 
 @dataclass
@@ -46,10 +57,20 @@ def central_intervals(samples: np.ndarray, levels: Sequence[float]
     return out
 
 
-class Posterior:
-    """A frozen σ-VAE and what its training data looked like (observable, velocities, times)."""
+def estimator_kind(checkpoint: dict) -> str:
+    """The estimator kind a loaded checkpoint names; ValueError naming an unknown one."""
+    kind = checkpoint.get("r2pvae_estimator", "sigma_vae")
+    if kind not in ESTIMATORS:
+        raise ValueError(f"r2pvae_estimator: unknown {kind!r}, expected one of "
+                         f"{', '.join(ESTIMATORS)}")
+    return kind
 
-    def __init__(self, module: VAEModule, data_hparams: dict | None = None,
+
+class Posterior:
+    """A frozen estimator (paper σ-VAE, per-parameter σ-VAE or flow) and what its training
+    data looked like (observable, velocities, times)."""
+
+    def __init__(self, module: VAEModule | EstimatorModule, data_hparams: dict | None = None,
                  decoder_noise: bool = True):
         self.module = module.eval()
         self.decoder_noise = decoder_noise
@@ -60,13 +81,21 @@ class Posterior:
     @classmethod
     def from_checkpoint(cls, path: str | os.PathLike, map_location: str = "cpu",
                         decoder_noise: bool = True) -> Posterior:
-        """Load a VAEModule checkpoint (from ``r2pvae fit`` or ``Trainer.save_checkpoint``).
+        """Load a checkpoint of any estimator (from ``r2pvae fit`` or
+        ``Trainer.save_checkpoint``), its class chosen by :func:`estimator_kind`.
 
-        ``decoder_noise``: add the σ-VAE's decoder noise σ* (default; see VAEModule.sample).
+        ``decoder_noise``: add the σ-VAEs' decoder noise (default; see VAEModule.sample); False
+        gives the decoder means alone. A flow has no decoder noise and ignores it.
         """
-        module = VAEModule.load_from_checkpoint(path, map_location=map_location)
         ckpt = torch.load(path, map_location=map_location, weights_only=False)
+        module_class = ESTIMATORS[estimator_kind(ckpt)]
+        module = module_class.load_from_checkpoint(path, map_location=map_location)
         return cls(module, ckpt.get("datamodule_hyper_parameters"), decoder_noise)
+
+    @property
+    def kind(self) -> str:
+        """``sigma_vae``, ``sigma_vae_per_param`` or ``flow``."""
+        return getattr(self.module, "ESTIMATOR", "sigma_vae")
 
     @property
     def observable(self) -> str:
@@ -84,13 +113,17 @@ class Posterior:
             raise ValueError(f"input: shape {tuple(x.shape)}, expected (B, *{expected})")
         return x
 
-    def _draws(self, start: int, count: int, n: int, seed: int
-               ) -> tuple[torch.Tensor, torch.Tensor]:
-        """Latents (count, n, K) and decoder noise (count, n, D), one stream per input."""
-        k, d = self.module.net.latent_dim, self.module.net.n_params
+    def _noise_dim(self) -> int:
+        if isinstance(self.module, VAEModule):
+            return self.module.net.latent_dim + self.module.net.n_params
+        return self.module.noise_dim
+
+    def _draws(self, start: int, count: int, n: int, seed: int) -> torch.Tensor:
+        """Standard normal draws (count, n, noise_dim), one stream per input (for the σ-VAEs
+        the latents z are the first K of each row, the decoder noise the rest)."""
+        dim = self._noise_dim()
         gens = [torch.Generator().manual_seed(seed + i) for i in range(start, start + count)]
-        draws = torch.stack([torch.randn(n, k + d, generator=g) for g in gens])
-        return draws[..., :k], draws[..., k:]
+        return torch.stack([torch.randn(n, dim, generator=g) for g in gens])
 
     @torch.no_grad()
     def sample(self, x: torch.Tensor, n: int = 1000, seed: int = 0, batch_size: int = 64
@@ -102,9 +135,14 @@ class Posterior:
         out = []
         for start in range(0, x.shape[0], batch_size):
             xb = x[start:start + batch_size].to(device)
-            z, eps = self._draws(start, xb.shape[0], n, seed)
-            out.append(self.module.sample(xb, n, z=z.to(device), eps=eps.to(device),
-                                          decoder_noise=self.decoder_noise).cpu().numpy())
+            draws = self._draws(start, xb.shape[0], n, seed).to(device)
+            if isinstance(self.module, VAEModule):
+                k = self.module.net.latent_dim
+                theta = self.module.sample(xb, n, z=draws[..., :k], eps=draws[..., k:],
+                                           decoder_noise=self.decoder_noise)
+            else:
+                theta = self.module.sample(xb, n, noise=draws, decoder_noise=self.decoder_noise)
+            out.append(theta.cpu().numpy())
         return np.concatenate(out, axis=0)
 
     def summarize(self, x: torch.Tensor, n: int = 1000, seed: int = 0,
