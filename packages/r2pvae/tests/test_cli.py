@@ -10,11 +10,13 @@ from r2pvae.data import ShardDataset
 
 PAPER_MODELS = {"d2p_low", "d2p_medium", "d2p_high", "d2p_high_time_series", "d2p_high_medium",
                 "d2p_high_low", "r2p_clean", "r2p_noisy", "r2d_net"}
+#: the per-parameter estimators on the R2P-VAE's data (r2pvae README, "Estimators")
+ESTIMATOR_CONFIGS = {"r2p_noisy_flow", "r2p_noisy_sigma_per_param"}
 
 
 def test_every_paper_model_has_a_shipped_config(capsys):
-    assert set(shipped_configs()) == PAPER_MODELS
-    for name in PAPER_MODELS:
+    assert set(shipped_configs()) == PAPER_MODELS | ESTIMATOR_CONFIGS
+    for name in PAPER_MODELS | ESTIMATOR_CONFIGS:
         with pytest.raises(SystemExit) as exit_info:
             main(["fit", "--config", name, "--print_config"])
         assert exit_info.value.code in (0, None)
@@ -78,9 +80,30 @@ def test_fit_then_sample_from_the_checkpoint(shard_dir, tmp_path):
         assert (tmp_path / "eval" / name).stat().st_size > 0
 
 
-@pytest.mark.parametrize("name", ["d2p_high_time_series", "r2p_noisy", "r2d_net"])
+@pytest.mark.parametrize("name", ["d2p_high_time_series", "r2p_noisy", "r2d_net",
+                                  "r2p_noisy_flow", "r2p_noisy_sigma_per_param"])
 def test_shipped_configs_instantiate_and_run_one_batch(name, shard_dir, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # the configs log under ./runs
     main(["fit", "--config", name, "--data.paths", str(shard_dir), "--data.num_workers", "0",
           "--data.batch_size", "2", "--trainer.fast_dev_run", "true",
           "--trainer.accelerator", "cpu"])
+
+
+@pytest.mark.parametrize("module", ["SigmaPerParamVAEModule", "FlowModule"])
+def test_new_estimators_fit_then_sample_through_posterior(module, shard_dir, tmp_path):
+    """`r2pvae fit` on the same shards and config layout, then `Posterior.from_checkpoint`
+    and `r2pvae sample` give samples in physical units (near the box, untrained)."""
+    from r2pvae.inference import Posterior
+
+    out = tmp_path / "run"
+    cfg = tmp_path / "tiny.yaml"
+    text = CONFIG.format(out=out, shards=shard_dir)
+    cfg.write_text(text.replace("r2pvae.modules.VAEModule", f"r2pvae.modules.{module}"))
+    main(["fit", "--config", str(cfg)])
+    ckpt = out / "ckpt" / "last.ckpt"
+    post = Posterior.from_checkpoint(ckpt)
+    assert type(post.module).__name__ == module
+    result = run_sample([str(ckpt), str(shard_dir), "--n", "50"])
+    assert result["samples"].shape[1:] == (50, 9)
+    rho0 = result["samples"][..., 0]
+    assert np.all(np.isfinite(result["samples"])) and 1.0 < np.median(rho0) < 5.0  # g/cm³

@@ -122,3 +122,30 @@ def test_lightning_calls_print_no_warning_about_their_arguments():
                              "--print_config"], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert "args parameter" not in result.stderr and result.stderr.strip() == "", result.stderr
+
+
+@pytest.mark.parametrize(("args", "needles"), [
+    (["--model", "r2pvae.modules.NoSuchModule"], ["--model r2pvae.modules.NoSuchModule",
+                                                  "FlowModule"]),
+    (["--model.init_args.flow", "realnvp"], ["--model.init_args.flow", "'realnvp'", "nsf"]),
+    (["--model.init_args.lr_schedule", "step"], ["--model.init_args.lr_schedule", "'step'"]),
+    (["--model.init_args.no_such_key", "3"], ["--model.init_args.no_such_key", "not accepted"]),
+    (["--model.init_args.transforms", "abc"], ["--model.init_args.transforms abc", "int"]),
+])
+def test_fit_with_a_bad_model_setting_is_one_line(args, needles, trained, capsys):
+    """An unknown estimator class, flow kind, schedule or key: one line naming key and value."""
+    fails_on_one_line(["fit", "--config", "r2p_noisy_flow", "--data.paths",
+                       str(trained["shards"]), *args], capsys, "r2pvae fit: error:", *needles)
+
+
+def test_posterior_names_an_unknown_estimator_kind(trained, tmp_path):
+    import torch
+
+    from r2pvae.inference import Posterior
+
+    ckpt = torch.load(trained["ckpt"], weights_only=False)
+    ckpt["r2pvae_estimator"] = "gp"
+    bad = tmp_path / "bad.ckpt"
+    torch.save(ckpt, bad)
+    with pytest.raises(ValueError, match="r2pvae_estimator: unknown 'gp'"):
+        Posterior.from_checkpoint(bad)

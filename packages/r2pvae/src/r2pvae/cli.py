@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib.util
+import re
 import sys
 import warnings
 from collections.abc import Sequence
@@ -90,6 +91,58 @@ def _check_data_paths(config) -> None:
         raise UsageError(f"--data.{_one_line(error)}") from None
 
 
+#: the posterior estimators (r2pvae README): ``model.class_path`` of the shipped configs
+ESTIMATOR_CLASSES = ("r2pvae.modules.VAEModule", "r2pvae.modules.SigmaPerParamVAEModule",
+                     "r2pvae.modules.FlowModule")
+
+
+def _model_choices() -> dict[str, tuple[str, ...]]:
+    from r2pvae.models.blocks import NORMS
+    from r2pvae.models.flow import FLOWS
+    from r2pvae.modules.estimator import LR_SCHEDULES
+
+    return {"flow": tuple(FLOWS), "lr_schedule": LR_SCHEDULES, "norm": tuple(NORMS)}
+
+
+def _check_model_choices(config) -> None:
+    """Choice-valued model arguments (flow, lr_schedule, norm) are known, else `UsageError`
+    naming the key and value: checked before the trainer is built or the seed is set."""
+    model = config.get("model") if config else None
+    init_args = model.get("init_args") if model is not None and hasattr(model, "get") else None
+    if init_args is None:
+        return
+    for key, allowed in _model_choices().items():
+        value = init_args.get(key) if hasattr(init_args, "get") else None
+        if value is not None and value not in allowed:
+            raise UsageError(f"--model.init_args.{key}: unknown {value!r}, expected one of "
+                             f"{' | '.join(allowed)}")
+
+
+_PARSER_NOISE = ("Does not validate", "Subtypes:", "Errors:", "Given value", "Expected a <class "
+                 "'NoneType'>", "Expected a path but", "Problem with given class_path",
+                 "Parser key")
+
+
+def _parser_error_line(error: BaseException) -> str:
+    """jsonargparse's nested, multi-line error as one line: the key, the value and the cause."""
+    text = str(error)
+    keys = re.findall(r'Parser key "([^"]+)"', text)
+    if not keys:
+        return _one_line(error)
+    key = keys[0] if len(keys) == 1 else f"{keys[0]}.init_args.{keys[-1]}"
+    value = re.search(r"Given value: (.+)", text)
+    value = value.group(1).strip() if value else ""
+    nested = re.fullmatch(r"NestedArg\(key='([^']*)', val='(.*)'\)", value)
+    if nested:
+        key, value = f"{keys[0]}.init_args.{nested.group(1)}", nested.group(2)
+    causes = [line.strip(" -") for line in text.splitlines()
+              if line.strip() and not any(noise in line for noise in _PARSER_NOISE)]
+    line = f"--{key} {value}: {'; '.join(causes)}"
+    if keys[0] == "model":
+        line += f" (estimators: {' | '.join(ESTIMATOR_CLASSES)})"
+    return _one_line(line, 300)
+
+
 def run_lightning(argv: list[str]) -> None:
     """LightningCLI over any LightningModule with the shard DataModule."""
     import pytorch_lightning as pl
@@ -103,7 +156,9 @@ def run_lightning(argv: list[str]) -> None:
         def parse_arguments(self, parser, args) -> None:
             super().parse_arguments(parser, args)  # then the seed is set: check before it
             subcommand = self.config.get("subcommand")
-            _check_data_paths(self.config.get(subcommand) if subcommand else self.config)
+            config = self.config.get(subcommand) if subcommand else self.config
+            _check_data_paths(config)
+            _check_model_choices(config)
 
         def add_arguments_to_parser(self, parser) -> None:
             parser.link_arguments("data.input_shape", "model.init_args.input_shape",
@@ -122,13 +177,20 @@ def run_lightning(argv: list[str]) -> None:
     with warnings.catch_warnings():
         # argv is sys.argv with shipped config names resolved: passing both is intended
         warnings.filterwarnings("ignore", message="LightningCLI's args parameter")
-        CLI(pl.LightningModule, ShardDataModule, subclass_mode_model=True,
-            seed_everything_default=0, args=argv, save_config_kwargs={"overwrite": True})
+        # parse errors are raised (not printed with the usage) and shown as one line
+        no_exit = {"exit_on_error": False}
+        parser_kwargs = {**no_exit, **{name: no_exit for name in LightningCLI.subcommands()}}
+        try:
+            CLI(pl.LightningModule, ShardDataModule, subclass_mode_model=True,
+                seed_everything_default=0, args=argv, save_config_kwargs={"overwrite": True},
+                parser_kwargs=parser_kwargs)
+        except argparse.ArgumentError as error:
+            raise UsageError(_parser_error_line(error)) from None
 
 
 def _sample_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="r2pvae sample", description="Posterior samples from a "
-                                "σ-VAE checkpoint for radiograph (or density) files.")
+    p = argparse.ArgumentParser(prog="r2pvae sample", description="Posterior samples from an "
+                                "estimator's checkpoint for radiograph (or density) files.")
     p.add_argument("checkpoint")
     p.add_argument("inputs", nargs="+", help=".npy, .nc (one per velocity) or .h5 shards")
     p.add_argument("--n", type=int, default=1000, help="samples per input (default 1000)")
@@ -148,7 +210,7 @@ def load_posterior(path: str):
     try:
         return Posterior.from_checkpoint(path)
     except Exception as error:  # torch.load and Lightning raise many kinds on a non-checkpoint
-        raise UsageError(f"{path}: not a σ-VAE checkpoint of r2pvae fit "
+        raise UsageError(f"{path}: not a posterior checkpoint of r2pvae fit "
                          f"({type(error).__name__}: {_one_line(error, 120)})") from None
 
 
@@ -208,8 +270,8 @@ def run_evaluate(argv: list[str]) -> dict:
     """The ``evaluate`` subcommand; returns the metrics it writes."""
     from r2pvae.evaluate import evaluate
 
-    p = argparse.ArgumentParser(prog="r2pvae evaluate", description="Metrics and figures of a "
-                                "σ-VAE checkpoint on one split of dataset shards.")
+    p = argparse.ArgumentParser(prog="r2pvae evaluate", description="Metrics and figures of an "
+                                "estimator's checkpoint on one split of dataset shards.")
     p.add_argument("checkpoint")
     p.add_argument("shards", nargs="+")
     p.add_argument("--split", default="test")
