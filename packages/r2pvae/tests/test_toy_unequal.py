@@ -21,6 +21,7 @@ import math
 import time
 
 import numpy as np
+import pytest
 import pytorch_lightning as pl
 import torch
 from torch.utils.data import DataLoader
@@ -97,6 +98,20 @@ def test_flow_widths_and_correlations_match_the_exact_posterior():
     """~80 s on one core: 1,200 steps of 128 fresh draws, NSF of 3 transforms (64, 64)."""
     m = train_and_compare(FlowModule, steps=1200, flow_hidden=(64, 64))
     _report("flow", m)
+    _assert_widths_and_coverage(m)
+    off = ~np.eye(9, dtype=bool)
+    assert np.all(np.abs(m["correlation"] - m["exact_correlation"])[off] <= 0.1)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [1, 2])
+def test_new_estimators_other_seeds(seed):
+    """The same bounds with other initialisations and training draws (~2 min per seed)."""
+    m = train_and_compare(SigmaPerParamVAEModule, steps=500, seed=seed)
+    _report(f"sigma per parameter, seed {seed}", m)
+    _assert_widths_and_coverage(m)
+    m = train_and_compare(FlowModule, steps=1200, seed=seed, flow_hidden=(64, 64))
+    _report(f"flow, seed {seed}", m)
     _assert_widths_and_coverage(m)
     off = ~np.eye(9, dtype=bool)
     assert np.all(np.abs(m["correlation"] - m["exact_correlation"])[off] <= 0.1)
