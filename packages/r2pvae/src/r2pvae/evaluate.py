@@ -1,4 +1,5 @@
-"""Test-set evaluation of a σ-VAE: metrics (r, MAPE, coverage) and the paper's figures."""
+"""Test-set evaluation of a posterior estimator (any of the three): metrics (r, MAPE,
+coverage) and the paper's figures."""
 
 from __future__ import annotations
 
