@@ -149,3 +149,18 @@ def test_posterior_names_an_unknown_estimator_kind(trained, tmp_path):
     torch.save(ckpt, bad)
     with pytest.raises(ValueError, match="r2pvae_estimator: unknown 'gp'"):
         Posterior.from_checkpoint(bad)
+
+
+@pytest.mark.parametrize("config", ["r2p_noisy", "r2p_noisy_flow"])
+def test_fit_with_a_model_that_refuses_the_data_shape_is_one_error_line(config, trained, capsys):
+    """A class's own check at instantiation (here: too deep for 64 × 64): one error line, no
+    traceback (Lightning's seed line may come before it)."""
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
+        main(["fit", "--config", config, "--data.paths", str(trained["shards"]),
+              "--model.init_args.n_blocks", "9"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    errors = [line for line in err.splitlines() if "error:" in line]
+    assert "Traceback" not in err and len(errors) == 1, err
+    assert "r2pvae.modules." in errors[0] and "too small for 9" in errors[0]

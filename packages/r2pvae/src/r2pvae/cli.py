@@ -143,6 +143,17 @@ def _parser_error_line(error: BaseException) -> str:
     return _one_line(line, 300)
 
 
+def _instantiation_error_line(error: BaseException) -> str:
+    """The first cause jsonargparse lists for a class that refused its arguments, with the
+    class named: "--model r2pvae.modules.FlowModule: input_shape: ... too small ..."."""
+    text = str(error)
+    causes = re.findall(r"^\s*- (.+)$", text, flags=re.MULTILINE)
+    causes = [c for c in causes if "Expected a <class 'NoneType'>" not in c]
+    class_path = re.search(r"class_path='([^']+)'", text)
+    where = f"--model {class_path.group(1)}" if class_path else "--model"
+    return _one_line(f"{where}: {causes[0] if causes else _one_line(error)}", 300)
+
+
 def run_lightning(argv: list[str]) -> None:
     """LightningCLI over any LightningModule with the shard DataModule."""
     import pytorch_lightning as pl
@@ -163,6 +174,14 @@ def run_lightning(argv: list[str]) -> None:
         def add_arguments_to_parser(self, parser) -> None:
             parser.link_arguments("data.input_shape", "model.init_args.input_shape",
                                   apply_on="instantiate")
+
+        def instantiate_classes(self) -> None:
+            try:
+                super().instantiate_classes()
+            except ValueError as error:  # a class's own check, wrapped by jsonargparse
+                if "Does not validate against any of the Union subtypes" not in str(error):
+                    raise
+                raise UsageError(_instantiation_error_line(error)) from None
 
         def instantiate_trainer(self, **kwargs) -> pl.Trainer:
             trainer = super().instantiate_trainer(**kwargs)
