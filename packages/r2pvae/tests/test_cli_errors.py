@@ -122,3 +122,45 @@ def test_lightning_calls_print_no_warning_about_their_arguments():
                              "--print_config"], capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr
     assert "args parameter" not in result.stderr and result.stderr.strip() == "", result.stderr
+
+
+@pytest.mark.parametrize(("args", "needles"), [
+    (["--model", "r2pvae.modules.NoSuchModule"], ["--model r2pvae.modules.NoSuchModule",
+                                                  "FlowModule"]),
+    (["--model.init_args.flow", "realnvp"], ["--model.init_args.flow", "'realnvp'", "nsf"]),
+    (["--model.init_args.lr_schedule", "step"], ["--model.init_args.lr_schedule", "'step'"]),
+    (["--model.init_args.no_such_key", "3"], ["--model.init_args.no_such_key", "not accepted"]),
+    (["--model.init_args.transforms", "abc"], ["--model.init_args.transforms abc", "int"]),
+])
+def test_fit_with_a_bad_model_setting_is_one_line(args, needles, trained, capsys):
+    """An unknown estimator class, flow kind, schedule or key: one line naming key and value."""
+    fails_on_one_line(["fit", "--config", "r2p_noisy_flow", "--data.paths",
+                       str(trained["shards"]), *args], capsys, "r2pvae fit: error:", *needles)
+
+
+def test_posterior_names_an_unknown_estimator_kind(trained, tmp_path):
+    import torch
+
+    from r2pvae.inference import Posterior
+
+    ckpt = torch.load(trained["ckpt"], weights_only=False)
+    ckpt["r2pvae_estimator"] = "gp"
+    bad = tmp_path / "bad.ckpt"
+    torch.save(ckpt, bad)
+    with pytest.raises(ValueError, match="r2pvae_estimator: unknown 'gp'"):
+        Posterior.from_checkpoint(bad)
+
+
+@pytest.mark.parametrize("config", ["r2p_noisy", "r2p_noisy_flow"])
+def test_fit_with_a_model_that_refuses_the_data_shape_is_one_error_line(config, trained, capsys):
+    """A class's own check at instantiation (here: too deep for 64 × 64): one error line, no
+    traceback (Lightning's seed line may come before it)."""
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
+        main(["fit", "--config", config, "--data.paths", str(trained["shards"]),
+              "--model.init_args.n_blocks", "9"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    errors = [line for line in err.splitlines() if "error:" in line]
+    assert "Traceback" not in err and len(errors) == 1, err
+    assert "r2pvae.modules." in errors[0] and "too small for 9" in errors[0]
