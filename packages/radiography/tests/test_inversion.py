@@ -114,3 +114,25 @@ def test_invert_handles_a_batch_of_frames_like_each_frame():
 def test_bad_input_is_named(call, match):
     with pytest.raises(RadiographyInputError, match=match):
         call()
+
+
+def test_background_dark_recovers_the_drawn_background_exactly():
+    from radiography import noise
+    from radiography.calibration import background_dark
+
+    rng = np.random.default_rng(4)
+    s = rng.uniform(0.7, 1.0, size=(30, 12))  # a clean frame (normalised signal)
+    drawn = {"background": {"a": 3e-4, "b": -2e-4, "level": 1.2}}
+    kappa = 0.3  # scatter as a pure gain: T = (1 + κ) s + B
+    frame = (1.0 + kappa) * s + noise.background(s, drawn)
+    dark = background_dark(frame, 1.2, 3e-4, -2e-4, kappa)
+    np.testing.assert_allclose(dark, noise.background(s, drawn), rtol=1e-12)
+    xi = 0.0217
+    rho_a = -np.log(s) / xi
+    recovered = areal_density(frame, xi, flat=dark + 1.0 + kappa, dark=dark)
+    np.testing.assert_allclose(recovered, rho_a, rtol=1e-10)
+
+
+def test_floor_clips_non_positive_transmission():
+    out = areal_density(np.array([-0.5, 1.0]), 0.02, floor=1e-3)
+    np.testing.assert_allclose(out, [-np.log(1e-3) / 0.02, 0.0], rtol=1e-12)

@@ -45,16 +45,23 @@ def areal_density(
     flat: float | np.ndarray = 1.0,
     dark: float | np.ndarray = 0.0,
     known: float | np.ndarray = 0.0,
+    floor: float | None = None,
 ) -> np.ndarray:
     """Areal density ρ_A = (−ln((T − dark)/(flat − dark)) − known) / ξ in g/cm².
 
     transmission T, flat and dark broadcast together (same units, e.g. I0); ξ in cm²/g (> 0);
     `known` the dimensionless attenuation Σ_j ξ_j ρ_A,j of other materials to subtract.
-    Non-positive normalised transmission raises `RadiographyInputError` naming the value.
+    Non-positive normalised transmission raises `RadiographyInputError` naming the value,
+    unless `floor` (> 0) is given: then t is clipped to ≥ floor first (noisy frames, where
+    Poisson noise can push a pixel below zero).
     """
     if not np.isfinite(xi) or xi <= 0.0:
         raise RadiographyInputError(f"mass attenuation xi must be finite and > 0 cm²/g, got {xi}")
     t = (np.asarray(transmission, np.float64) - dark) / (np.asarray(flat, np.float64) - dark)
+    if floor is not None:
+        if not floor > 0.0:
+            raise RadiographyInputError(f"floor must be > 0, got {floor}")
+        t = np.maximum(t, floor)
     bad = ~(t > 0.0) | ~np.isfinite(t)
     if np.any(bad):
         index = tuple(int(i) for i in np.argwhere(bad)[0])
