@@ -32,3 +32,9 @@ r2p_table:
     density: [0.048, 0.05, 0.086, 0.305, 0.113, 0.604, 0.924, 0.505, 0.814]
     clean_radiograph: [0.022, 0.016, 0.135, 0.42, 0.167, 0.826, 2.704, 0.497, 1.213]
     noisy_radiograph: [0.066, 0.054, 0.206, 0.951, 0.373, 3.488, 8.482, 0.567, 3.658]
+# The regions of interest of the paper's density-reconstruction tables (R2D-Net, aluminium
+# density; RMSE, MAE and L∞ over the whole field and inside each box): (r, z) in cm, one box per
+# speed, cells whose centres lie inside (bounds included). Read by pipeline/density_metrics.py.
+density_roi:
+  high: {r: [0.0, 1.5], z: [1.25, 6.0]}
+  low: {r: [0.0, 1.5], z: [7.75, 9.5]}
