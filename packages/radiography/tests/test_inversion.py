@@ -136,3 +136,17 @@ def test_background_dark_recovers_the_drawn_background_exactly():
 def test_floor_clips_non_positive_transmission():
     out = areal_density(np.array([-0.5, 1.0]), 0.02, floor=1e-3)
     np.testing.assert_allclose(out, [-np.log(1e-3) / 0.02, 0.0], rtol=1e-12)
+
+
+def test_choose_weight_on_a_mask_scores_only_its_cells():
+    inv = _inverse()
+    rho = _field(2.0, 0.7, 0.3)
+    b = abel.project(rho, inv.matrix)
+    wrong = rho.copy()
+    wrong[:, -4:] += 5.0  # a truth that disagrees with the data outside the mask only
+    mask = np.zeros(rho.shape, bool)
+    mask[:, :8] = True
+    best, errors = choose_weight(inv, [(b, wrong)], [0.0, 1.0], mask=mask)
+    assert best == 0.0 and errors[0] < 1e-9
+    with pytest.raises(RadiographyInputError, match=r"mask must be .* got shape \(3,\)"):
+        choose_weight(inv, [(b, rho)], [0.0], mask=np.ones(3, bool))

@@ -147,12 +147,14 @@ def choose_weight(
     inverse: TikhonovAbel,
     cases: Iterable[tuple[np.ndarray, np.ndarray]],
     weights: Sequence[float],
+    mask: np.ndarray | None = None,
 ) -> tuple[float, np.ndarray]:
     """The weight λ (cm², λ_r = λ_z) of `weights` with the smallest validation RMSE.
 
     cases: (areal density (nz, columns) g/cm², true density (nz, nr) g/cm³) pairs of the
     validation split. The RMSE of a weight pools the squared errors of every cell of every
-    case. Returns (best weight, RMSE per weight in the order given); ties go to the first.
+    case, or of the cells where `mask` (nz, nr) is true (e.g. a region of interest).
+    Returns (best weight, RMSE per weight in the order given); ties go to the first.
     """
     weights = [float(w) for w in weights]
     if not weights:
@@ -167,5 +169,12 @@ def choose_weight(
             f"cases: true density must have shape (nz, {inverse.nr}) matching the areal "
             f"density's (nz, columns); got {truth.shape[1:]} and {areal.shape[1:]}"
         )
-    errors = np.array([rmse(inverse.invert(areal, w), truth) for w in weights])
+    keep = np.ones(truth.shape[1:], bool) if mask is None else np.asarray(mask, bool)
+    if keep.shape != truth.shape[1:] or not keep.any():
+        raise RadiographyInputError(
+            f"mask must be a boolean (nz, nr) = {truth.shape[1:]} array with a true cell, "
+            f"got shape {keep.shape}"
+        )
+    errors = np.array([rmse(inverse.invert(areal, w)[:, keep], truth[:, keep])
+                       for w in weights])
     return weights[int(np.argmin(errors))], errors
