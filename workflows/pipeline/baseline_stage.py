@@ -35,8 +35,8 @@ from .density_metrics import paper_rois, region_errors
 
 #: normalised transmission is clipped to at least this before −ln (OOD noise reaches 0)
 T_FLOOR = 1e-3
-#: λ grid (cm²): 1e-8 … 1e4, two per decade
-DEFAULT_WEIGHTS: tuple[float, ...] = tuple(float(w) for w in np.logspace(-8, 4, 25))
+#: λ grid (cm²): 1e-8 … 1e6, two per decade (OOD noise at 64 × 488 wants ~1e4)
+DEFAULT_WEIGHTS: tuple[float, ...] = tuple(float(w) for w in np.logspace(-8, 6, 29))
 
 
 def roi_mask(z: np.ndarray, r: np.ndarray, speed: str) -> np.ndarray | None:

@@ -1,0 +1,166 @@
+"""Accuracy of the classical baseline (`radiography.inversion`) on synthetic cases.
+
+1. A known field, ρ = exp(−r²/σ²) (σ = 0.5 cm, 64 cells on r ∈ [0, 1.6]), its projection
+   √π σ exp(−x²/σ²) known in closed form, plus white noise of 1 % of its peak, 200 rows of
+   independent noise: our Tikhonov inverse of the exact column-averaged matrix (radial
+   penalty only, λ chosen on 200 validation rows) against PyAbel's basex (its `reg` chosen
+   the same way) and three-point (no parameter), each against the truth on its own grid.
+2. The fixture flyer-plate scene at the paper's 64 × 488 (steel flyer, wall, bottom; porous
+   aluminium with a compressed zone of random depth and strength), 4 validation and 4 test
+   cases per noise preset, the paper's density metrics over the whole field and both ROIs.
+
+    python workflows/bench_baseline.py
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import numpy as np
+from scipy.special import erf
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "workflows"))
+
+from pipeline import baseline_stage  # noqa: E402
+
+SIGMA, NR, R = 0.5, 64, 1.6
+WEIGHTS = np.logspace(-8, 6, 29)
+
+
+def known_field(rng: np.random.Generator, rows: int, noise: float) -> dict[str, np.ndarray]:
+    from radiography import grid
+
+    r_edges = np.linspace(0.0, R, NR + 1)
+    x_edges = grid.detector_edges(r_edges)
+    xa, xb = x_edges[:-1], x_edges[1:]
+    peak = np.sqrt(np.pi) * SIGMA
+    column_mean = peak * SIGMA * np.sqrt(np.pi) / 2 * (erf(xb / SIGMA) - erf(xa / SIGMA)) / (
+        xb - xa)
+    a, b = r_edges[:-1], r_edges[1:]
+    cell_mean = SIGMA**2 * (np.exp(-(a**2) / SIGMA**2) - np.exp(-(b**2) / SIGMA**2)) / (
+        b**2 - a**2)
+    dr = R / NR
+    x_point = dr * np.arange(NR)  # PyAbel's grid: column 0 on the axis
+    return {
+        "ours_in": column_mean + rng.normal(0.0, noise * peak, (rows, column_mean.size)),
+        "ours_true": np.broadcast_to(cell_mean, (rows, NR)),
+        "abel_in": peak * np.exp(-(x_point**2) / SIGMA**2)
+        + rng.normal(0.0, noise * peak, (rows, NR)),
+        "abel_true": np.broadcast_to(np.exp(-(x_point**2) / SIGMA**2), (rows, NR)),
+        "r_edges": r_edges, "x_edges": x_edges, "dr": np.asarray(dr),
+    }
+
+
+def compare_with_pyabel() -> None:
+    import abel
+
+    from radiography.inversion import TikhonovAbel, rmse
+
+    val = known_field(np.random.default_rng(0), 200, 0.01)
+    test = known_field(np.random.default_rng(1), 200, 0.01)
+    inv = TikhonovAbel(val["r_edges"], val["x_edges"])
+    ours_val = [rmse(inv.invert(val["ours_in"], w, 0.0), val["ours_true"]) for w in WEIGHTS]
+    lam = WEIGHTS[int(np.argmin(ours_val))]
+
+    def basex(data, reg):
+        return abel.basex.basex_transform(data, reg=reg, dr=float(val["dr"]), verbose=False,
+                                          basis_dir=None)
+
+    regs = np.logspace(-2, 4, 25)
+    basex_val = [rmse(basex(val["abel_in"], g), val["abel_true"]) for g in regs]
+    reg = regs[int(np.argmin(basex_val))]
+    def three_point(data):
+        return abel.dasch.three_point_transform(data, basis_dir=None, dr=float(val["dr"]))
+
+    def ours_rmse(case, w):
+        return rmse(inv.invert(case["ours_in"], w, 0.0), case["ours_true"])
+
+    print("known field exp(-r²/0.25), 64 cells, noise 1 % of the peak projection, RMSE "
+          "(g/cm³, peak 1) on 200 test rows:")
+    print(f"  ours, Tikhonov λ = {lam:.3g} cm² (validation)  {ours_rmse(test, lam):.4f}")
+    for w in (lam * 1e-3, lam * 1e3, 0.0):
+        print(f"  ours, λ = {w:.3g} cm²  {ours_rmse(test, w):.4f}")
+    print(f"  PyAbel basex, reg = {reg:.3g} (validation)  "
+          f"{rmse(basex(test['abel_in'], reg), test['abel_true']):.4f}")
+    print(f"  PyAbel three_point  {rmse(three_point(test['abel_in']), test['abel_true']):.4f}")
+    clean = known_field(np.random.default_rng(2), 1, 0.0)
+    print(f"  no noise: ours λ = 0  {ours_rmse(clean, 0.0):.2e}, basex reg = 0  "
+          f"{rmse(basex(clean['abel_in'], 0.0), clean['abel_true']):.2e}, three_point  "
+          f"{rmse(three_point(clean['abel_in']), clean['abel_true']):.2e}")
+
+
+def _fixture():
+    spec = importlib.util.spec_from_file_location(
+        "synthetic", ROOT / "packages/radiography/tests/fixtures/synthetic.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def flyer_case(rng: np.random.Generator, nr: int = 64, nz: int = 488):
+    """One frame: the fixture's steel, the sample compressed by 1 + c above depth z_s."""
+    s = _fixture()
+    re, ze, r, z = s.uniform_grid(nr, nz, 1.6, 12.2)
+    steel = (s.box_fraction(re, ze, 0.0, 1.5, 10.1, 12.1) + s.box_fraction(re, ze, 1.5, 1.6, 0.0,
+             10.0) + s.box_fraction(re, ze, 0.0, 1.6, 0.0, 0.5)
+             - s.box_fraction(re, ze, 1.5, 1.6, 0.0, 0.5))
+    z_s, c = rng.uniform(2.0, 9.0), rng.uniform(0.1, 0.4)
+    al = s.RHO_AL_POROUS * s.box_fraction(re, ze, 0.0, 1.5, 0.5, 10.0) * np.where(
+        z[:, None] > z_s, 1.0 + c, 1.0)
+    pd = np.stack([s.RHO_STEEL * steel, al])[None]
+    return s.schema_dataset(pd, r, z, ["steel", "aluminum"], [0.0])
+
+
+def flyer_cases(preset: str, seeds: range, steel: str) -> tuple[baseline_stage.Cases, dict]:
+    import radiography
+    from radiography import calibration, grid
+
+    t, flat, dark, known, truth = [], [], [], [], []
+    for seed in seeds:
+        ds = flyer_case(np.random.default_rng(seed))
+        rad = radiography.radiograph(ds, noise=preset, seed=seed)
+        frame = rad["noisy"].values[0]
+        p = {n: float(rad[n].values[0]) for n in ("background_level", "background_a",
+                                                  "background_b", "scatter_kappa")}
+        d = calibration.background_dark(frame, p["background_level"], p["background_a"],
+                                        p["background_b"], p["scatter_kappa"])
+        t.append(frame)
+        dark.append(d)
+        flat.append(d + 1.0 + np.nan_to_num(p["scatter_kappa"]))
+        xi_st, xi_al = rad["mass_attenuation"].values
+        rho_a_st = rad["areal_density"].values[0, 0]
+        known.append(xi_st * rho_a_st if steel == "subtracted" else np.zeros_like(frame))
+        truth.append(ds["partial_density"].values[0, 1])
+    r_edges = grid.radial_edges(ds["r"].values)
+    g = {"r": ds["r"].values, "z": ds["z"].values, "xi_al": float(xi_al),
+         "r_edges": r_edges, "x_edges": grid.detector_edges(r_edges)}
+    return baseline_stage.Cases(*map(np.stack, (t, flat, dark, known, truth))), g
+
+
+def flyer_table() -> None:
+    from radiography.inversion import TikhonovAbel
+
+    print("\nflyer-plate fixture scene, 64 × 488, 4 validation / 4 test cases; errors of the "
+          "aluminium density (g/cm³), RMSE / MAE / L∞; λ chosen on the validation split's "
+          "high-speed ROI")
+    print("| noise | steel | λ (cm²) | whole | ROI high | ROI low |")
+    print("|---|---|---|---|---|---|")
+    for preset in ("none", "in_population", "ood"):
+        for steel in ("subtracted", "equivalent"):
+            val, g = flyer_cases(preset, range(4), steel)
+            test, _ = flyer_cases(preset, range(100, 104), steel)
+            inverse = TikhonovAbel(g["r_edges"], g["x_edges"])
+            mask = baseline_stage.roi_mask(g["z"], g["r"], "high")
+            res = baseline_stage.evaluate_cases(inverse, g["xi_al"], val, test, g["z"], g["r"],
+                                                ["whole", "roi_high", "roi_low"], WEIGHTS, mask)
+            cells = [" / ".join(f"{e[m]:.3g}" for m in ("rmse", "mae", "linf"))
+                     for e in res["errors"].values()]
+            print(f"| {preset} | {steel} | {res['weight_cm2']:.3g} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    compare_with_pyabel()
+    flyer_table()
