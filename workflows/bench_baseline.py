@@ -9,7 +9,11 @@
    aluminium with a compressed zone of random depth and strength), 4 validation and 4 test
    cases per noise preset, the paper's density metrics over the whole field and both ROIs.
 
-    python workflows/bench_baseline.py
+3. With `--limits`: in-population noise with groups of components switched off.
+4. With `--tv`: noisy step fields at 16 × 24, validated Tikhonov against validated TV; TV's
+   cost and convergence on one flyer frame at 64 × 488.
+
+    python workflows/bench_baseline.py [--limits] [--tv]
 """
 
 from __future__ import annotations
@@ -114,14 +118,16 @@ def flyer_case(rng: np.random.Generator, nr: int = 64, nz: int = 488):
     return s.schema_dataset(pd, r, z, ["steel", "aluminum"], [0.0])
 
 
-def flyer_cases(preset: str, seeds: range, steel: str) -> tuple[baseline_stage.Cases, dict]:
+def flyer_cases(preset: str, seeds: range, steel: str, disable: tuple[str, ...] = ()
+                ) -> tuple[baseline_stage.Cases, dict]:
     import radiography
     from radiography import calibration, grid
 
     t, flat, dark, known, truth = [], [], [], [], []
     for seed in seeds:
         ds = flyer_case(np.random.default_rng(seed))
-        rad = radiography.radiograph(ds, noise=preset, seed=seed)
+        rad = radiography.radiograph(ds, noise=preset, seed=seed,
+                                     config={"disable": list(disable)})
         frame = rad["noisy"].values[0]
         p = {n: float(rad[n].values[0]) for n in ("background_level", "background_a",
                                                   "background_b", "scatter_kappa")}
@@ -140,9 +146,21 @@ def flyer_cases(preset: str, seeds: range, steel: str) -> tuple[baseline_stage.C
     return baseline_stage.Cases(*map(np.stack, (t, flat, dark, known, truth))), g
 
 
-def flyer_table() -> None:
+def _row(preset: str, steel: str, disable: tuple[str, ...] = ()) -> str:
     from radiography.inversion import TikhonovAbel
 
+    val, g = flyer_cases(preset, range(4), steel, disable)
+    test, _ = flyer_cases(preset, range(100, 104), steel, disable)
+    inverse = TikhonovAbel(g["r_edges"], g["x_edges"])
+    mask = baseline_stage.roi_mask(g["z"], g["r"], "high")
+    res = baseline_stage.evaluate_cases(inverse, g["xi_al"], val, test, g["z"], g["r"],
+                                        ["whole", "roi_high", "roi_low"], WEIGHTS, mask)
+    cells = [" / ".join(f"{e[m]:.3g}" for m in ("rmse", "mae", "linf"))
+             for e in res["errors"].values()]
+    return f"{res['weight_cm2']:.3g} | " + " | ".join(cells) + " |"
+
+
+def flyer_table() -> None:
     print("\nflyer-plate fixture scene, 64 × 488, 4 validation / 4 test cases; errors of the "
           "aluminium density (g/cm³), RMSE / MAE / L∞; λ chosen on the validation split's "
           "high-speed ROI")
@@ -150,17 +168,73 @@ def flyer_table() -> None:
     print("|---|---|---|---|---|---|")
     for preset in ("none", "in_population", "ood"):
         for steel in ("subtracted", "equivalent"):
-            val, g = flyer_cases(preset, range(4), steel)
-            test, _ = flyer_cases(preset, range(100, 104), steel)
-            inverse = TikhonovAbel(g["r_edges"], g["x_edges"])
-            mask = baseline_stage.roi_mask(g["z"], g["r"], "high")
-            res = baseline_stage.evaluate_cases(inverse, g["xi_al"], val, test, g["z"], g["r"],
-                                                ["whole", "roi_high", "roi_low"], WEIGHTS, mask)
-            cells = [" / ".join(f"{e[m]:.3g}" for m in ("rmse", "mae", "linf"))
-                     for e in res["errors"].values()]
-            print(f"| {preset} | {steel} | {res['weight_cm2']:.3g} | " + " | ".join(cells) + " |")
+            print(f"| {preset} | {steel} | " + _row(preset, steel))
+
+
+def limits_table() -> None:
+    """In-population noise with components switched off: what limits the baseline."""
+    print("\nin_population, steel subtracted, components off:")
+    print("| off | λ (cm²) | whole | ROI high | ROI low |")
+    print("|---|---|---|---|---|")
+    for off in (("gamma", "photon"), ("source_blur", "detector_blur", "scatter"),
+                ("source_blur", "detector_blur", "scatter", "background")):
+        print(f"| {', '.join(off)} | " + _row("in_population", "subtracted", off))
+
+
+def tv_small() -> None:
+    """Step fields at 16 × 24 with 2 % noise: validated Tikhonov against validated TV."""
+    from radiography import abel, grid
+    from radiography.inversion import TikhonovAbel, choose_weight, rmse
+    from radiography.tv import TVAbel
+
+    r_edges = np.linspace(0.0, 1.6, 17)
+    inv = TikhonovAbel(r_edges, grid.detector_edges(r_edges))
+    r_c, z_c = grid.centres(r_edges), np.linspace(0.0, 3.0, 24)
+
+    def case(seed):
+        rng = np.random.default_rng(seed)
+        z_s, c = rng.uniform(0.8, 2.2), rng.uniform(0.2, 0.5)
+        rho = 2.0 * (r_c[None, :] < 1.2) * np.where(z_c[:, None] > z_s, 1.0 + c, 1.0)
+        b = abel.project(rho, inv.matrix)
+        noise = np.random.default_rng(seed + 1000).normal(0.0, 0.02 * b.max(), b.shape)
+        return b + noise, rho
+
+    val, test = [case(s) for s in range(4)], [case(s) for s in range(100, 104)]
+    lam, _ = choose_weight(inv, val, np.logspace(-6, 1, 15))
+    tv = TVAbel(inv, start_weight=lam)
+    alpha, _ = choose_weight(tv, val, np.logspace(-4, 0, 9))
+    areal, truth = np.stack([c[0] for c in test]), np.stack([c[1] for c in test])
+    print(f"\nstep fields 16 × 24, 2 % noise, 4 validation / 4 test: Tikhonov λ = {lam:.3g} "
+          f"RMSE {rmse(inv.invert(areal, lam), truth):.3f}; TV α = {alpha:.3g} "
+          f"RMSE {rmse(tv.invert(areal, alpha), truth):.3f} g/cm³")
+
+
+def tv_flyer_frame() -> None:
+    """One in-population validation frame of the flyer scene at 64 × 488: TV's cost and
+    convergence (ROI-high RMSE) against the Tikhonov start at λ = 1e3 cm²."""
+    import time
+
+    from radiography.inversion import TikhonovAbel, rmse
+    from radiography.tv import TVAbel
+
+    val, g = flyer_cases("in_population", range(1), "subtracted")
+    inv = TikhonovAbel(g["r_edges"], g["x_edges"])
+    mask = baseline_stage.roi_mask(g["z"], g["r"], "high")
+    b, truth = baseline_stage.areal(val, g["xi_al"]), val.truth[:, mask]
+    print(f"flyer frame 64 × 488, ROI-high RMSE: Tikhonov λ = 1e3  "
+          f"{rmse(inv.invert(b, 1e3)[:, mask], truth):.3f}")
+    for iterations, alpha in ((1000, 10.0), (300, 30.0), (300, 100.0), (300, 300.0)):
+        start = time.perf_counter()
+        out = TVAbel(inv, 1e3, iterations, tol=1e-6).invert(b, alpha)
+        print(f"  TV α = {alpha:g}, {iterations} iterations  {rmse(out[:, mask], truth):.3f} "
+              f"({time.perf_counter() - start:.1f} s)")
 
 
 if __name__ == "__main__":
     compare_with_pyabel()
     flyer_table()
+    if "--limits" in sys.argv:
+        limits_table()
+    if "--tv" in sys.argv:
+        tv_small()
+        tv_flyer_frame()
