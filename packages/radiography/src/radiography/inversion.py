@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import scipy.fft
@@ -144,12 +145,14 @@ def rmse(pred: np.ndarray, true: np.ndarray) -> float:
 
 
 def choose_weight(
-    inverse: TikhonovAbel,
+    inverse: TikhonovAbel | Any,
     cases: Iterable[tuple[np.ndarray, np.ndarray]],
     weights: Sequence[float],
     mask: np.ndarray | None = None,
 ) -> tuple[float, np.ndarray]:
-    """The weight λ (cm², λ_r = λ_z) of `weights` with the smallest validation RMSE.
+    """The weight of `weights` with the smallest validation RMSE: λ (cm², λ_r = λ_z) for a
+    `TikhonovAbel`, α (g/cm) for a `radiography.tv.TVAbel` (anything with `nr` and
+    `invert(areal, weight)`).
 
     cases: (areal density (nz, columns) g/cm², true density (nz, nr) g/cm³) pairs of the
     validation split. The RMSE of a weight pools the squared errors of every cell of every
