@@ -30,8 +30,8 @@ evaluate:
 report:
   simulator_error: >-
     at 8 × 61 the solver's aluminium density at 12 µs lies further from the 128 × 976
-    reference than the 16 × 122 row of the accuracy-against-cost table (L1 0.20 g/cm³ at the
-    high speed, 0.055 at the low; BENCHMARKS.md "Flyer plate: accuracy against cost")
+    reference than the 16 × 122 row of the accuracy-against-cost table (L1 0.017 g/cm³ at the
+    high speed, 0.013 at the low; BENCHMARKS.md "Flyer plate: accuracy against cost")
   continuity: >-
     the simulator's continuity floor (issue 18) was measured at 16 × 122, not at this grid:
     there a 1e-9 relative change of any aluminium parameter moves the density at 12 µs by at

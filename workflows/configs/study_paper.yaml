@@ -21,7 +21,7 @@ evaluate:
   seed: 0
 report:
   simulator_error: >-
-    64 × 488: L1 0.045 g/cm³ (high speed) and 0.0067 (low) from the 128 × 976 reference at
+    64 × 488: L1 0.0047 g/cm³ (high speed) and 0.0042 (low) from the 128 × 976 reference at
     12 µs (BENCHMARKS.md "Flyer plate: accuracy against cost")
   continuity: >-
     simulator continuity at 64 × 488 (issue 18, gamma0 and ps at three speeds): a 1e-9

@@ -33,8 +33,8 @@ evaluate:
   seed: 0
 report:
   simulator_error: >-
-    16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.20 g/cm³ (high
-    speed) and 0.055 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Flyer plate:
+    16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.017 g/cm³ (high
+    speed) and 0.013 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Flyer plate:
     accuracy against cost")
   continuity: >-
     simulator continuity floor at this grid (issue 18): a 1e-9 relative change of any of the

@@ -35,6 +35,11 @@ def _aluminium(velocity: str, nr: int, nz: int, extra: dict) -> tuple[np.ndarray
 def main() -> None:
     nr = int(sys.argv[1]) if len(sys.argv) > 1 else 32
     nz = round(nr * 122 / 16)
+    print("## Flyer plate: the domain's edge at r = 1.6 cm (issue 18, item 5)\n")
+    print("Aluminium partial density at 12 µs on the paper's cells (r < 1.6 cm) against the same "
+          "grid widened by void to r = 2.4 cm (g/cm³): L1 volume weighted, RMSE and L∞ over the "
+          "paper's ROI of the speed; the case faces as `outflow` sides (before) and as `free` "
+          "sides (the scene now). Wall: the run on the paper's domain, one thread.\n")
     print("| speed | grid | side at r = 1.6 | L1 r < 1.6 | ROI RMSE | ROI L∞ | wall (s) |")
     print("|---|---|---|---|---|---|---|")
     for velocity in ("high", "low"):
