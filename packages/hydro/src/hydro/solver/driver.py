@@ -61,13 +61,32 @@ class Simulation:
 
     def __init__(self, scene: Scene, material: Material,
                  kinetic_energy_fix: bool = L.KINETIC_ENERGY_FIX,
-                 inflow: dict[str, InflowProfile] | None = None) -> None:
+                 inflow: dict[str, InflowProfile] | None = None,
+                 fractions: np.ndarray | None = None) -> None:
+        """`fractions` (n_regions' materials, nz, nr): the scene's region volume fractions
+        (`initial.region_fractions`) where the caller has them (`select.build_simulation`),
+        else computed here."""
+        self._common(scene, kinetic_energy_fix, inflow)
+        self.eos_id = material.eos_id
+        self.eos_params = np.ascontiguousarray(material.eos_params)
+        if fractions is None:
+            fractions = initial.region_fractions(scene)
+        s, m = self.state, self.mesh
+        rho, e, mom_r, mom_z = initial.cell_state(scene, fractions)
+        cells, nodes = m.interior, m.interior_nodes
+        s.density0[cells], s.energy0[cells] = rho, e
+        u, w = initial.node_velocities(rho, mom_r, mom_z, m.volume[cells])
+        s.vel_r0[nodes], s.vel_z0[nodes] = u, w
+        self._halo_start()
+        self._check()
+
+    def _common(self, scene: Scene, kinetic_energy_fix: bool,
+                inflow: dict[str, InflowProfile] | None) -> None:
+        """What every variant holds: mesh, state, sides, step controls and statistics."""
         self.scene = scene
         self.kinetic_energy_fix = kinetic_energy_fix
         self.mesh: Mesh = build_mesh(scene.grid)
         self.state: State = allocate(self.mesh)
-        self.eos_id = material.eos_id
-        self.eos_params = np.ascontiguousarray(material.eos_params)
         b = scene.boundaries
         self.bc = np.array([_BC_IDS[s.kind] for s in (b.r_min, b.r_max, b.z_min, b.z_max)],
                            dtype=np.int64)
@@ -84,19 +103,6 @@ class Simulation:
         #: multi-material path marks any), 0 elsewhere
         self.free_nodes = np.zeros_like(self.state.vel_r0)
         self.inflow = Inflow(scene, self.mesh, inflow)  # profiles: hydro.solver.inflow
-        self._initialise()
-
-    # ---- set-up ---------------------------------------------------------------------------
-    def _initialise(self) -> None:
-        s, m = self.state, self.mesh
-        fractions = initial.region_fractions(self.scene)
-        rho, e, mom_r, mom_z = initial.cell_state(self.scene, fractions)
-        cells, nodes = m.interior, m.interior_nodes
-        s.density0[cells], s.energy0[cells] = rho, e
-        u, w = initial.node_velocities(rho, mom_r, mom_z, m.volume[cells])
-        s.vel_r0[nodes], s.vel_z0[nodes] = u, w
-        self._halo_start()
-        self._check()
 
     def _halo_start(self) -> None:
         s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
@@ -108,40 +114,76 @@ class Simulation:
 
     # ---- one step -------------------------------------------------------------------------
     def step(self, t_target: float) -> float:
-        """Advance one step, not past `t_target` (s); returns the step taken (s)."""
-        s, m, nr, nz, bc = self.state, self.mesh, self.mesh.nr, self.mesh.nz, self.bc
+        """Advance one step, not past `t_target` (s); returns the step taken (s). The phases
+        of docs/solver.md "One time step", each a method; the multi-material variant
+        (`multi`) runs the same skeleton with its own phases."""
         self._halo_start()  # P and c of the start state are current: `_check` computed them
+        self._viscosity()
+        dt, dt_allowed = self._timestep(t_target)
+        self._lagrange_start()
+        self._pdv(dt, predictor=True)
+        self._accelerate(dt)
+        self._pdv(dt, predictor=False)
+        self._fluxes(dt)
+        r_first = self.stats.steps % 2 == 0
+        self._sweep(along_r=r_first, first=True)
+        self._sweep(along_r=not r_first, first=False)
+        self._finish(dt, dt_allowed)
+        return dt
+
+    def _lagrange_start(self) -> None:
+        """What the Lagrangian phase needs besides the start state: nothing for one material
+        (the multi-material variant classifies its cells and marks free-surface nodes)."""
+
+    def _viscosity(self) -> None:
+        """Artificial viscosity of the start state (`viscosity`), with its halo."""
+        s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
         directional_viscosity(s.vel_r0, s.vel_z0, s.density0, s.soundspeed, s.viscosity,
                               s.visc_r, s.visc_z, L.Q_QUADRATIC, L.Q_LINEAR, nr, nz)
         for q in (s.viscosity, s.visc_r, s.visc_z):
             bnd.halo_cells(q, nr, nz, bc)
-        dt, dt_allowed = self._timestep(t_target)
-        pdv_directional(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, s.density0, s.energy0,
+
+    def _pdv(self, dt: float, predictor: bool) -> None:
+        """PdV work (`lagrange_directional.pdv_directional`): the predictor over dt/2 with the
+        start velocities, then the EoS at the half step and its halo; the corrector over dt
+        with the mean of both velocities (the Lagrangian ρ¹, E¹)."""
+        s, m, nr, nz = self.state, self.mesh, self.mesh.nr, self.mesh.nz
+        if predictor:
+            pdv_directional(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, s.density0,
+                            s.energy0, s.pressure, s.visc_r, s.visc_z, m.volume, m.area_r,
+                            m.area_z, m.dr, s.density1, s.energy1, nr, nz)
+            eos_update(self.eos_id, self.eos_params, s.density1, s.energy1, s.pressure,
+                       s.soundspeed, nr, nz)
+            bnd.halo_cells(s.pressure, nr, nz, self.bc)
+            return
+        pdv_directional(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, s.density0, s.energy0,
                         s.pressure, s.visc_r, s.visc_z, m.volume, m.area_r, m.area_z, m.dr,
                         s.density1, s.energy1, nr, nz)
-        eos_update(self.eos_id, self.eos_params, s.density1, s.energy1, s.pressure,
-                   s.soundspeed, nr, nz)
-        bnd.halo_cells(s.pressure, nr, nz, bc)
+
+    def _accelerate(self, dt: float) -> None:
+        """u^{n+1} of the nodes from the pressure and viscosity forces, then the node halo."""
+        s, m, nr, nz, bc = self.state, self.mesh, self.mesh.nr, self.mesh.nz, self.bc
         accelerate_directional(dt, s.density0, m.volume, s.pressure, s.visc_r, s.visc_z,
                                m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                                nr, nz)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
-        pdv_directional(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, s.density0, s.energy0,
-                        s.pressure, s.visc_r, s.visc_z, m.volume, m.area_r, m.area_z, m.dr,
-                        s.density1, s.energy1, nr, nz)
+
+    def _fluxes(self, dt: float) -> None:
+        """Face volume fluxes of the step (`remap.volume_fluxes`) and the work and impulse of
+        the sides (`diagnostics`)."""
+        s, m = self.state, self.mesh
         volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                       s.vol_flux_r, s.vol_flux_z)
         diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
                                          s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr,
-                                         self.free_nodes, nr, nz, self.stats.boundary)
-        r_first = self.stats.steps % 2 == 0
-        self._sweep(along_r=r_first, first=True)
-        self._sweep(along_r=not r_first, first=False)
+                                         self.free_nodes, m.nr, m.nz, self.stats.boundary)
+
+    def _finish(self, dt: float, dt_allowed: float) -> None:
+        """Swap the time levels, count the step, and the end-of-step EoS and check."""
         self._swap_time_levels()
         self._record(dt, dt_allowed)
         self._check()
-        return dt
 
     def _sweep(self, along_r: bool, first: bool) -> None:
         """One remap sweep: cells (mass, energy), then both node velocity components."""

@@ -52,17 +52,20 @@ from hydro.solver.momentum import (
     node_masses_z,
 )
 from hydro.solver.porous_update import porous_eos_present, porous_update_present
-from hydro.solver.remap import sweep_volumes, volume_fluxes
+from hydro.solver.remap import sweep_volumes
 from hydro.solver.strength import Strength, build_strength
 from hydro.solver.tension import tension_cutoff, tension_limits
-from hydro.solver.viscosity import directional_viscosity
 from hydro.solver.void_inflow import void_ghosts_r, void_ghosts_z
 
 
 class MultiMaterialSimulation(Simulation):
     """A Lagrange-remap run of `scene` with every scene material (its order) and void."""
 
-    def __init__(self, scene: Scene, kinetic_energy_fix: bool = L.KINETIC_ENERGY_FIX) -> None:
+    def __init__(self, scene: Scene, kinetic_energy_fix: bool = L.KINETIC_ENERGY_FIX,
+                 fractions: np.ndarray | None = None) -> None:
+        """`fractions`: the scene's region volume fractions with void allowed
+        (`initial.region_fractions`) where the caller has them, else computed here."""
+        self._common(scene, kinetic_energy_fix, None)
         names = scene.material_names
         materials = [scene.materials[name] for name in names]
         self.n = len(materials)
@@ -80,21 +83,24 @@ class MultiMaterialSimulation(Simulation):
         self.spall_cells = 0
         #: the cell deviator `free_surface_nodes` reads when there is no strength (never used)
         self._no_stress = np.zeros((4, 1, 1))
-        super().__init__(scene, materials[0], kinetic_energy_fix)
+        if fractions is None:
+            fractions = initial.region_fractions(scene, allow_void=True)
+        self._initial_state(materials, fractions)
+        self._halo_start()
+        self._check()
 
     # ---- set-up ---------------------------------------------------------------------------
-    def _initialise(self) -> None:
+    def _initial_state(self, materials: list, fractions: np.ndarray) -> None:
+        """Per-material state, strength and node velocities of the scene's regions."""
         s, m, n = self.state, self.mesh, self.n
         self.mat: MaterialState = allocate_materials(m, n)
         #: von Mises strength (`strength`); None: the step calls none of it
-        self.strength: Strength | None = build_strength(
-            [self.scene.materials[name] for name in self.scene.material_names], m)
+        self.strength: Strength | None = build_strength(materials, m)
         ms = self.mat
         for arr in (ms.rho0, ms.rho1):
             arr[:] = self.ref_density[:, None, None]
         for arr in (ms.alpha0, ms.alpha1):
             arr[:] = self.alpha_ref[:, None, None]
-        fractions = initial.region_fractions(self.scene, allow_void=True)
         frac, rho_m, ener_m, mom_r, mom_z = initial.material_state(self.scene, fractions)
         cells, nodes = m.interior, m.interior_nodes
         every = (slice(None), *cells)
@@ -106,8 +112,6 @@ class MultiMaterialSimulation(Simulation):
         u, w = initial.node_velocities(rho, mom_r, mom_z, m.volume[cells])
         s.vel_r0[nodes], s.vel_z0[nodes] = u, w
         self._mix(ms.frac0, ms.rho0, ms.ener0, s.density0, s.energy0)
-        self._halo_start()
-        self._check()
 
     def _mix(self, frac, rho, ener, density, energy, update_alpha: bool = False) -> None:
         """Each material's EoS, then the cell mixture ρ, E, P, c (interior cells).
@@ -167,32 +171,7 @@ class MultiMaterialSimulation(Simulation):
             self.spall_cells += opened
             self._cell_mixture(ms.frac0, ms.rho0, ms.ener0, s.density0, s.energy0)
 
-    # ---- one step -------------------------------------------------------------------------
-    def step(self, t_target: float) -> float:
-        """Advance one step, not past `t_target` (s); returns the step taken (s). The phases
-        of docs/solver.md "One time step", each a method below."""
-        self._halo_start()
-        self._viscosity()
-        dt, dt_allowed = self._timestep(t_target)
-        self._lagrange_start()
-        self._pdv(dt, predictor=True)
-        self._accelerate(dt)
-        self._pdv(dt, predictor=False)
-        self._fluxes(dt)
-        r_first = self.stats.steps % 2 == 0
-        self._sweep(along_r=r_first, first=True)
-        self._sweep(along_r=not r_first, first=False)
-        self._finish(dt, dt_allowed)
-        return dt
-
-    def _viscosity(self) -> None:
-        """Artificial viscosity of the start state (`viscosity`), with its halo."""
-        s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
-        directional_viscosity(s.vel_r0, s.vel_z0, s.density0, s.soundspeed, s.viscosity,
-                              s.visc_r, s.visc_z, L.Q_QUADRATIC, L.Q_LINEAR, nr, nz)
-        for q in (s.viscosity, s.visc_r, s.visc_z):
-            bnd.halo_cells(q, nr, nz, bc)
-
+    # ---- the phases of one step (the skeleton is `driver.Simulation.step`) -----------------
     def _lagrange_start(self) -> None:
         """P^n of the porous materials, the free-surface nodes of the sides and the pure /
         mixed classification, for the Lagrangian phase."""
@@ -247,16 +226,6 @@ class MultiMaterialSimulation(Simulation):
                                s.vel_r1, s.vel_z1, nr, nz)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
-
-    def _fluxes(self, dt: float) -> None:
-        """Face volume fluxes of the step (`remap.volume_fluxes`) and the work and impulse of
-        the sides (`diagnostics`)."""
-        s, m = self.state, self.mesh
-        volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
-                      s.vol_flux_r, s.vol_flux_z)
-        diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
-                                         s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr,
-                                         self.free_nodes, m.nr, m.nz, self.stats.boundary)
 
     def _finish(self, dt: float, dt_allowed: float) -> None:
         """Swap the time levels, count the step, and the end-of-step EoS, cutoff and check."""

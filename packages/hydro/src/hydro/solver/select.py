@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from hydro.scene import Scene, SceneError
 from hydro.solver import initial
 from hydro.solver.driver import Simulation
@@ -20,9 +22,10 @@ from hydro.solver.multi import MultiMaterialSimulation
 from hydro.solver.support import single_material
 
 
-def needs_multi_material(scene: Scene) -> bool:
+def needs_multi_material(scene: Scene, fractions: np.ndarray | None = None) -> bool:
     """True if the regions use more than one material, a porous one, one with strength or one
-    with a finite scene-set tension limit, or leave any cell partly void."""
+    with a finite scene-set tension limit, have a `free` side, or leave any cell partly void.
+    `fractions`: the scene's region fractions with void allowed, if the caller has them."""
     used = {region.material for region in scene.regions}
     if len(used) > 1 or any(scene.materials[name].porosity is not None for name in used):
         return True
@@ -34,7 +37,9 @@ def needs_multi_material(scene: Scene) -> bool:
     limits = [scene.materials[name].tension_limit for name in used]
     if any(p_min is not None and math.isfinite(p_min) for p_min in limits):
         return True  # a scene-set tension cutoff opens void, which only `multi` carries
-    void = 1.0 - initial.region_fractions(scene, allow_void=True).sum(axis=0)
+    if fractions is None:
+        fractions = initial.region_fractions(scene, allow_void=True)
+    void = 1.0 - fractions.sum(axis=0)
     return bool(void.max() > initial.VOID_TOLERANCE)
 
 
@@ -52,8 +57,10 @@ def check_multi_material(scene: Scene) -> None:
 
 
 def build_simulation(scene: Scene) -> Simulation:
-    """The simulation object for `scene`: single-material where it can be, else multi."""
-    if needs_multi_material(scene):
+    """The simulation object for `scene`: single-material where it can be, else multi. The
+    region fractions are computed once, here, and handed to the variant chosen."""
+    fractions = initial.region_fractions(scene, allow_void=True)
+    if needs_multi_material(scene, fractions):
         check_multi_material(scene)
-        return MultiMaterialSimulation(scene)
-    return Simulation(scene, single_material(scene))
+        return MultiMaterialSimulation(scene, fractions=fractions)
+    return Simulation(scene, single_material(scene), fractions=fractions)
