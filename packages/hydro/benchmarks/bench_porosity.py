@@ -30,14 +30,15 @@ def _run(porous: bool) -> dict[str, float]:
     doc["grid"].update(nr=NR, nz=NZ)
     sim = build_simulation(scene_from_document(doc))
     spent = [0.0]
-    update = sim._porous_update
+    if sim.porosity is not None:
+        update = sim.porosity.update
 
-    def timed(*args, **kwargs):
-        t = time.perf_counter()
-        update(*args, **kwargs)
-        spent[0] += time.perf_counter() - t
+        def timed(*args, **kwargs):
+            t = time.perf_counter()
+            update(*args, **kwargs)
+            spent[0] += time.perf_counter() - t
 
-    sim._porous_update = timed
+        sim.porosity.update = timed
     sim.step(END)  # compiled and warm
     spent[0], first = 0.0, sim.stats.steps
     start = time.perf_counter()

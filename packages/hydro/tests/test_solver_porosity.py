@@ -165,17 +165,17 @@ def test_update_kernel_agrees_with_the_point_update_including_its_shortcuts():
 
 
 def test_a_scene_without_porosity_calls_no_porosity_kernel(monkeypatch):
-    import hydro.solver.multi as multi
+    import hydro.solver.porosity_step as porosity_step
 
     def forbidden(*args):
         raise AssertionError("a P–α kernel ran in a scene without porosity")
 
     for name in ("porous_update_present", "porous_eos_present", "alpha_fluxes_r",
                  "alpha_fluxes_z", "alpha_mass", "alpha_from_mass"):
-        monkeypatch.setattr(multi, name, forbidden)
+        monkeypatch.setattr(porosity_step, name, forbidden)
     scene = load_scene("impact_steel_aluminium", {"grid.nz": 60})
     sim = build_simulation(scene)
-    assert sim.porous == []
+    assert sim.porosity is None and sim.porous == []
     for _ in range(5):
         sim.step(scene.time.end)
     assert sim.stats.steps == 5

@@ -27,7 +27,6 @@ from hydro.solver import boundaries as bnd
 from hydro.solver import diagnostics as diag
 from hydro.solver import initial
 from hydro.solver import layout as L
-from hydro.solver.alpha_remap import alpha_fluxes_r, alpha_fluxes_z, alpha_from_mass, alpha_mass
 from hydro.solver.driver import Simulation
 from hydro.solver.eos_table import check_tables
 from hydro.solver.eos_update import eos_update_present
@@ -51,7 +50,7 @@ from hydro.solver.momentum import (
     node_masses_r,
     node_masses_z,
 )
-from hydro.solver.porous_update import porous_eos_present, porous_update_present
+from hydro.solver.porosity_step import Porosity, build_porosity
 from hydro.solver.remap import sweep_volumes
 from hydro.solver.strength import Strength, build_strength
 from hydro.solver.tension import tension_cutoff, tension_limits
@@ -75,8 +74,11 @@ class MultiMaterialSimulation(Simulation):
         self.por_params_all = np.ascontiguousarray(np.stack([mat.porosity_params
                                                              for mat in materials]))
         self.alpha_ref = np.array([mat.initial_alpha for mat in materials])
+        #: P–α porosity (`porosity_step`); None: the step calls none of it
+        self.porosity: Porosity | None = build_porosity(self.eos_ids, self.eos_params_all,
+                                                        self.por_params_all, self.alpha_ref)
         #: indices of the P–α materials (α0 > 1): only they pay for α
-        self.porous = [i for i, mat in enumerate(materials) if self.alpha_ref[i] > 1.0]
+        self.porous = self.porosity.mat if self.porosity is not None else []
         #: tension limit P_min of each material (dyne/cm²; −inf: none), `tension`
         self.tension_limit = tension_limits(materials)
         #: material cells opened into void by the tension cutoff so far
@@ -124,14 +126,11 @@ class MultiMaterialSimulation(Simulation):
                 eos_update_present(int(self.eos_ids[i]), self.eos_params_all[i], frac[i],
                                    rho[i], ener[i], ms.mat_pressure[i], ms.mat_soundspeed[i],
                                    m.nr, m.nz)
-        if update_alpha:
-            self._porous_update(frac, rho, ener)
-        else:
-            for i in self.porous:
-                porous_eos_present(int(self.eos_ids[i]), self.eos_params_all[i],
-                                   self.por_params_all[i], frac[i], rho[i], ener[i],
-                                   ms.alpha0[i], ms.mat_pressure[i], ms.mat_soundspeed[i],
-                                   m.nr, m.nz)
+        if self.porosity is not None:
+            if update_alpha:
+                self.porosity.update(ms, frac, rho, ener, m)
+            else:
+                self.porosity.eos(ms, frac, rho, ener, m)
         self._cell_mixture(frac, rho, ener, density, energy)
 
     def _cell_mixture(self, frac, rho, ener, density, energy) -> None:
@@ -142,18 +141,6 @@ class MultiMaterialSimulation(Simulation):
                   s.pressure, s.soundspeed, m.nr, m.nz)
         if self.strength is not None:
             self.strength.soundspeed(frac, rho, ms.mat_soundspeed, s.soundspeed, m)
-
-    def _porous_update(self, frac, rho, ener, with_state: bool = True) -> None:
-        """α^{new} (into `alpha1`) of the porous materials from the new ρ_m, E_m and the
-        start-of-step α^n, P^n, and with `with_state` their P_m, c_m
-        (`porous_update.porous_update_present`)."""
-        ms, m = self.mat, self.mesh
-        for i in self.porous:
-            porous_update_present(int(self.eos_ids[i]), self.eos_params_all[i],
-                                  self.por_params_all[i], frac[i], rho[i], ener[i],
-                                  ms.alpha0[i], ms.pres_old[i], ms.alpha1[i],
-                                  ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr, m.nz,
-                                  with_state)
 
     def _tension(self) -> None:
         """Open the cells where a material is below its tension limit into void (`tension`),
@@ -176,8 +163,8 @@ class MultiMaterialSimulation(Simulation):
         """P^n of the porous materials, the free-surface nodes of the sides and the pure /
         mixed classification, for the Lagrangian phase."""
         s, ms, m, bc = self.state, self.mat, self.mesh, self.bc
-        for i in self.porous:
-            ms.pres_old[i][:] = ms.mat_pressure[i]  # P^n, consistent with α^n (`_check`)
+        if self.porosity is not None:
+            self.porosity.start(ms)
         self._free = receding_nodes(s.vel_r0, s.vel_z0, s.density0, m.volume, bc, self.vacuum,
                                     self.free_nodes, m.nr, m.nz)
         classify(ms.frac0, self.n, ms.owner)
@@ -207,7 +194,8 @@ class MultiMaterialSimulation(Simulation):
         if self.strength is not None:
             self.strength.corrector(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0,
                                     ms.rho0, ms.ener1, m)
-        self._porous_update(ms.frac1, ms.rho1, ms.ener1, with_state=False)
+        if self.porosity is not None:  # α^{n+1}; its P and c come from `_check`
+            self.porosity.update(ms, ms.frac1, ms.rho1, ms.ener1, m, with_state=False)
 
     def _accelerate(self, dt: float) -> None:
         """u^{n+1} of the nodes: pressure and viscosity forces (`lagrange_directional`), the
@@ -243,8 +231,8 @@ class MultiMaterialSimulation(Simulation):
         for i in range(self.n):
             bnd.halo_cells(ms.rho1[i], nr, nz, bc)
             bnd.halo_cells(ms.ener1[i], nr, nz, bc)
-        for i in self.porous:
-            bnd.halo_cells(ms.alpha1[i], nr, nz, bc)
+        if self.porosity is not None:
+            self.porosity.halo(ms, self.mesh, bc)
         if self.strength is not None:
             self.strength.halo(self.mesh, bc)
 
@@ -267,31 +255,30 @@ class MultiMaterialSimulation(Simulation):
             vol_flux, vf, mf, ef, af = (s.vol_flux_r, ms.vflux_r, ms.mflux_r, ms.eflux_r,
                                         ms.aflux_r)
             mass_flux, energy_flux, n_along, dk, dj = s.mass_flux_r, s.energy_flux_r, nr, 0, 1
-            fluxes, ghost_fluxes, advected, alpha_fluxes, halo_faces, node_masses, advect = (
+            fluxes, ghost_fluxes, advected, halo_faces, node_masses, advect = (
                 material_fluxes_r, outflow_ghost_fluxes_r, diag.boundary_advection_r,
-                alpha_fluxes_r, bnd.halo_faces_r, node_masses_r, advect_velocity_r)
+                bnd.halo_faces_r, node_masses_r, advect_velocity_r)
         else:
             vol_flux, vf, mf, ef, af = (s.vol_flux_z, ms.vflux_z, ms.mflux_z, ms.eflux_z,
                                         ms.aflux_z)
             mass_flux, energy_flux, n_along, dk, dj = s.mass_flux_z, s.energy_flux_z, nz, 1, 0
-            fluxes, ghost_fluxes, advected, alpha_fluxes, halo_faces, node_masses, advect = (
+            fluxes, ghost_fluxes, advected, halo_faces, node_masses, advect = (
                 material_fluxes_z, outflow_ghost_fluxes_z, diag.boundary_advection_z,
-                alpha_fluxes_z, bnd.halo_faces_z, node_masses_z, advect_velocity_z)
+                bnd.halo_faces_z, node_masses_z, advect_velocity_z)
         fluxes(vol_flux, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n, vf, mf, ef,
                mass_flux, energy_flux, n_along, self.slope)
         ghost_fluxes(vol_flux, vf, mf, ef, mass_flux, energy_flux, n, bc, nr, nz)
         advected(mass_flux, energy_flux, s.vel_r1, s.vel_z1, nr, nz, self.stats.boundary)
-        for i in self.porous:
-            alpha_fluxes(vol_flux, vf[i], mf[i], ms.alpha1[i], ms.rho1[i], ms.frac1[i],
-                         s.pre_vol, af[i], nr, nz, self.slope)
-            alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], s.pre_vol, af[i], dk, dj,
-                       ms.work_a[i], nr, nz)
+        if self.porosity is not None:
+            self.porosity.fluxes(along_r, ms, vol_flux, vf, mf, af, s.pre_vol, dk, dj, m,
+                                 self.slope)
         if self.strength is not None:
             self.strength.remap(along_r, vol_flux, ms.frac1, ms.rho1, s.pre_vol, mf, m)
         material_update(ms.frac1, ms.rho1, ms.ener1, s.pre_vol, s.post_vol, vf, mf, ef, dk, dj,
                         n, self.ref_density, ms.work_v, ms.work_m, ms.work_e, s.density1,
                         s.energy1, nr, nz)
-        self._alpha_after_sweep()
+        if self.porosity is not None:
+            self.porosity.after_sweep(ms, m)
         bnd.halo_cells(s.density1, nr, nz, bc)
         halo_faces(mass_flux, n_along, bc)
         node_masses(mass_flux, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
@@ -304,13 +291,6 @@ class MultiMaterialSimulation(Simulation):
                                          n, s.ke_flux, s.energy1, nr, nz)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
-
-    def _alpha_after_sweep(self) -> None:
-        """α of the porous materials from their α-mass and mass after a sweep."""
-        ms, m = self.mat, self.mesh
-        for i in self.porous:
-            alpha_from_mass(ms.work_a[i], ms.work_m[i], self.alpha_ref[i], ms.alpha1[i], m.nr,
-                            m.nz)
 
     # ---- checks and read-out ------------------------------------------------------------
     def _check(self) -> None:
