@@ -11,14 +11,15 @@ one among the same cells in proportion to their internal energy m E, so it is ta
 hot side of a shock and not from the cold gas ahead of it. A node gives its interior cells the
 same total as before (all of it inside, half on a side, a quarter at a corner, as the grid's
 kinetic energy counts that node), so total energy is conserved as before. A node whose interior
-cells hold no internal energy keeps a negative loss undeposited: there is nothing to take it
-from (a round-off amount in a cold uniform flow).
+cells hold no internal energy (below `layout.TINY` erg) keeps a negative loss undeposited:
+there is nothing to take it from (a round-off amount in a cold uniform flow, or the
+underflowing foot of a shock in a solid at rest, where share / heat would overflow).
 """
 
 import numpy as np
 from numba import njit
 
-from hydro.solver.layout import NG
+from hydro.solver.layout import NG, TINY
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -48,7 +49,9 @@ def deposit_kinetic_energy_nonnegative(ke_lost, density, post_vol, energy, nr, n
                       + above * (left * _heat(density, post_vol, energy, k, j - 1)
                                  + right * _heat(density, post_vol, energy, k, j)))
             share = 0.25 * (below + above) * (left + right)
-            share_per_heat[k, j] = share / around if around > 0.0 else 0.0
+            # a heat below TINY (denormal: the decayed numerical foot of a shock in a cold
+            # solid at rest) would make share / heat overflow to inf and inf × 0 NaN
+            share_per_heat[k, j] = share / around if around > TINY else 0.0
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
