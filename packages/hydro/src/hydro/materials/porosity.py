@@ -141,12 +141,6 @@ def elastic_alpha(pp, alpha_start, p_start, p_end, nsub):
     return _rk4(pp, alpha_start, dalpha_dp_elastic(pp, alpha_start), p_start, p_end, nsub)
 
 
-@njit(cache=True)
-def elastic_substeps(pp, alpha_start, dp):
-    """RK4 substeps for a pressure change dp from alpha_start (see `layout.ELASTIC_DALPHA_STEP`)."""
-    return _substeps(dp * dalpha_dp_elastic(pp, alpha_start))
-
-
 @njit(cache=True, inline="always")
 def _substeps(dalpha):
     return int(min(1.0 + abs(dalpha) / ELASTIC_DALPHA_STEP, ELASTIC_MAX_SUBSTEPS))

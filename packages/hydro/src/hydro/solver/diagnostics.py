@@ -82,28 +82,6 @@ def boundary_advection_z(mass_flux_z, energy_flux_z, vel_r, vel_z, nr, nz, out):
 
 
 @njit(cache=True, error_model="numpy")
-def boundary_forces(dt, pressure, visc, vol_flux_r, vol_flux_z, area_r, area_z, nr, nz, out):
-    """Add the work (erg) and impulse (g cm/s) of the boundary cells' P + q on the sides.
-
-    The corrector's P^{n+½} + q of a boundary cell acts on its face in the side: work in =
-    (P + q) × the volume the face sweeps inward; impulse in = (P + q) A Δt along the inward
-    normal. On walls the first vanishes and the second is the wall's push.
-    """
-    for i_k in range(nz):
-        k = NG + i_k
-        lo, hi = NG, NG + nr - 1
-        p_lo, p_hi = pressure[k, lo] + visc[k, lo], pressure[k, hi] + visc[k, hi]
-        out[WORK_IN] += p_lo * vol_flux_r[k, NG] - p_hi * vol_flux_r[k, NG + nr]
-        out[MOMENTUM_R_IN] += dt * (p_lo * area_r[k, NG] - p_hi * area_r[k, NG + nr])
-    for i_j in range(nr):
-        j = NG + i_j
-        lo, hi = NG, NG + nz - 1
-        p_lo, p_hi = pressure[lo, j] + visc[lo, j], pressure[hi, j] + visc[hi, j]
-        out[WORK_IN] += p_lo * vol_flux_z[NG, j] - p_hi * vol_flux_z[NG + nz, j]
-        out[MOMENTUM_Z_IN] += dt * (p_lo * area_z[NG, j] - p_hi * area_z[NG + nz, j])
-
-
-@njit(cache=True, error_model="numpy")
 def boundary_forces_directional(dt, pressure, visc_r, visc_z, vol_flux_r, vol_flux_z, volume,
                                 area_r, area_z, dr, free, nr, nz, out):
     """As `boundary_forces`, for the uniaxial q_r, q_z of `lagrange_directional`.

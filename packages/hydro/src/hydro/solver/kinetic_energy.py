@@ -6,7 +6,7 @@ Benson 1992, Comput. Methods Appl. Mech. Eng. 99, 235). Summed over the grid the
 positive, but with limited (second-order) face velocities a single node can gain kinetic energy.
 Given as a quarter to each of its cells, such a negative share made cold gas ahead of a shock
 negative (cylindrical Noh: E ≈ −1e-5 u0² at the shock foot). Here a node's positive loss is
-shared equally among its four cells (as `momentum.deposit_kinetic_energy` does), and a negative
+shared equally among its four cells (DeBar's plain quarter shares), and a negative
 one among the same cells in proportion to their internal energy m E, so it is taken from the
 hot side of a shock and not from the cold gas ahead of it. A node gives its interior cells the
 same total as before (all of it inside, half on a side, a quarter at a corner, as the grid's
@@ -30,8 +30,8 @@ def _heat(density, post_vol, energy, k, j):
 def deposit_kinetic_energy_nonnegative(ke_lost, density, post_vol, energy, nr, nz):
     """Add each node's lost kinetic energy (erg) to its cells' specific energy (erg/g).
 
-    Every node gives its interior cells the same total share as
-    `momentum.deposit_kinetic_energy` (a quarter per interior cell); only a negative loss is
+    Every node gives its interior cells the same total share as DeBar's plain correction (a
+    quarter per interior cell); only a negative loss is
     split among them by their internal energy instead of equally. Branch-free loops (maxima
     and minima instead of tests) so that they vectorise.
     """

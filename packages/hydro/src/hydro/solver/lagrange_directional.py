@@ -1,7 +1,7 @@
 """Lagrangian step with the artificial viscosity as two uniaxial stresses (single-material path).
 
-`lagrange.pdv` and `lagrange.accelerate` use q = q_r + q_z as a scalar pressure. A scalar q then
-also works on the hoop compression u_r/r of a converging cylindrical flow, which is smooth and
+Adding q = q_r + q_z to the pressure as a scalar (CloverLeaf's PdV and accelerate) makes it
+also work on the hoop compression u_r/r of a converging cylindrical flow, which is smooth and
 needs no dissipation: at a converging shock that is a spurious heating of relative size
 O(Δr/r), and the extra entropy made cylindrical shocks run ahead (Noh at 100 cells: plateau
 14.4 instead of 16, shock 1.5 cells ahead; the line blast ahead by two cells at every
@@ -33,7 +33,10 @@ def _face_mean(a, b, k0, j0, k1, j1):
 @njit(cache=True, error_model="numpy")
 def pdv_directional(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, density0, energy0, pressure,
                     visc_r, visc_z, volume, area_r, area_z, dr, density1, energy1, nr, nz):
-    """ρ1 (g/cm³), E1 (erg/g) as `lagrange.pdv`, with the viscosity as uniaxial q_r, q_z.
+    """ρ1 (g/cm³), E1 (erg/g) after the volume change swept by face velocities ¼(a + a′ + b + b′).
+
+    Predictor: a = b = u^n, dt_frac = dt/2, `pressure` = P^n. Corrector: a = u^n, b = u^{n+1},
+    dt_frac = dt, `pressure` = P^{n+½}. The viscosity acts as uniaxial q_r, q_z:
 
     E1 = E0 − (P ΔV + q_r ΔV_r' + q_z ΔV_z)/m, ΔV_r' = Δt A_c (ū_right − ū_left) the r-strain
     without its hoop part (A_c = V/Δr, cm²), ΔV_z the z-faces' volume change (cm³).
@@ -79,7 +82,7 @@ def node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, k, j, w_ll
 @njit(cache=True, error_model="numpy")
 def accelerate_directional(dt, density0, volume, pressure, visc_r, visc_z, area_r, area_z, dr,
                            vel_r0, vel_z0, vel_r1, vel_z1, nr, nz):
-    """u^{n+1} (cm/s) as `lagrange.accelerate`, with the forces of uniaxial q_r, q_z.
+    """u^{n+1} (cm/s) at interior and boundary nodes from the gradient of P^{n+½} and of q_r, q_z.
 
     Node mass: a quarter of each of the four surrounding cells' mass (ghost cells included).
     """

@@ -1,6 +1,7 @@
 """Lagrangian step of mixed cells: the volume change shared among the materials and the void.
 
-The cell's volume change ΔV (from the node velocities, exactly as in `lagrange.pdv`) is split:
+The cell's volume change ΔV (from the node velocities, exactly as in
+`lagrange_directional.pdv_directional`) is split:
 
 1. **void first**: in compression the void closes before any material is squeezed
    (ΔV_void = max(ΔV, −V_void)); in expansion the void grows with its share f_void ΔV, the
@@ -36,7 +37,6 @@ zero energy, so their EoS evaluations stay finite.
 import numpy as np
 from numba import njit
 
-from hydro.solver.eos_update import eos_update_present
 from hydro.solver.interface import ALL_VOID
 from hydro.solver.layout import NG, TINY
 
@@ -139,7 +139,8 @@ def _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z
 def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, strain_r, strain_z, owner,
                ref, f1, r1, e1, nr, nz):
     """Material m in the cells one material fills: the filler takes the whole ΔV (as
-    `lagrange.pdv`), traces of others keep their volume; mixed cells are left alone."""
+    `lagrange_directional.pdv_directional`), traces of others keep their volume; mixed cells
+    are left alone."""
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
@@ -216,13 +217,13 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
               strain_r, strain_z, frac1, rho1, ener1, n, nr, nz):
     """Per-material f, ρ_m (g/cm³), E_m (erg/g) after the cell volume change (module doc).
 
-    Velocities and `dt_frac` as in `lagrange.pdv` (predictor: u^n twice, dt/2, pressures at
-    t^n; corrector: u^n and u^{n+1}, dt, pressures at t^{n+½}); `pressure` is the cell
-    pressure the nodes were pushed with, `mat_p`, `mat_c` the materials' P and c. A cell that
-    one material fills (`owner`, `interface.classify`) takes the single-material update, in
-    per-material passes. The artificial viscosity is the uniaxial q_r, q_z of
-    `lagrange_directional` (its work q_r ΔV_r' + q_z ΔV_z heats the materials of a mixed cell
-    by volume share); `change`, `strain_r`, `strain_z` (cells) are work arrays.
+    Velocities and `dt_frac` as in `lagrange_directional.pdv_directional` (predictor: u^n twice,
+    dt/2, pressures at t^n; corrector: u^n and u^{n+1}, dt, pressures at t^{n+½}); `pressure` is
+    the cell pressure the nodes were pushed with, `mat_p`, `mat_c` the materials' P and c. A
+    cell that one material fills (`owner`, `interface.classify`) takes the single-material
+    update, in per-material passes. The artificial viscosity is the uniaxial q_r, q_z of
+    `lagrange_directional` (its work q_r ΔV_r' + q_z ΔV_z heats the materials of a mixed cell by
+    volume share); `change`, `strain_r`, `strain_z` (cells) are work arrays.
     """
     _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, change,
              strain_r, strain_z, nr, nz)
@@ -286,14 +287,3 @@ def mix_cells(frac, rho, ener, mat_p, mat_c, n, density, energy, pressure, sound
         for i_j in range(nr):
             j = NG + i_j
             energy[k, j] = energy[k, j] / max(density[k, j], TINY)
-
-
-def material_eos(eos_ids: np.ndarray, eos_params: np.ndarray, frac: np.ndarray,
-                 rho: np.ndarray, ener: np.ndarray, mat_p: np.ndarray, mat_c: np.ndarray,
-                 nr: int, nz: int) -> None:
-    """P_m (dyne/cm²) and c_m (cm/s) of every material from its own EoS, in the interior cells
-    that hold it (f_m > 0)."""
-    for m in range(rho.shape[0]):
-        eos_update_present(int(eos_ids[m]), eos_params[m], frac[m], rho[m], ener[m], mat_p[m],
-                           mat_c[m], nr, nz)
-

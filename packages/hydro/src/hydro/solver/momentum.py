@@ -132,20 +132,3 @@ def advect_velocity_z(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
             vel[n, j] = new
             ke_lost[n, j] += (0.5 * node_mass_pre[n, j] * old * old + ke_flux[n - 1, j]
                               - ke_flux[n, j] - 0.5 * post * new * new)
-
-
-@njit(cache=True, error_model="numpy")
-def deposit_kinetic_energy(ke_lost, density, post_vol, energy, nr, nz):
-    """DeBar's correction: a quarter of each node's lost kinetic energy heats each of its cells.
-
-    The remap conserves momentum, so by Jensen's inequality it can only lose kinetic energy
-    (erg per node in `ke_lost`); returning it as internal energy (erg/g) keeps total energy
-    conserved (DeBar 1974, UCID-17366; Benson 1992, Comput. Methods Appl. Mech. Eng. 99, 235).
-    """
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            lost = 0.25 * (ke_lost[k, j] + ke_lost[k, j + 1] + ke_lost[k + 1, j]
-                           + ke_lost[k + 1, j + 1])
-            energy[k, j] += lost / (density[k, j] * post_vol[k, j])
