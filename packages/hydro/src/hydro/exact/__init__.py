@@ -1,7 +1,8 @@
 """Exact and semi-analytic reference solutions for verifying the hydrocode.
 
-Everything here is independent of the solver and written in plain NumPy (own root finders and
-Runge–Kutta integrators in :mod:`hydro.exact._numerics`; no SciPy at run time). Units are CGS
+Everything here is independent of the solver, written in NumPy with SciPy's root finders
+(`scipy.optimize.brentq`, `elementwise.find_root`) and ODE integrator (`scipy.integrate.solve_ivp`,
+DOP853). Units are CGS
 (g/cm³, cm/s, dyne/cm², erg/g) wherever a problem has physical units.
 
 Riemann problems (self-similar in ξ = (x − x0)/t; ``.sample(x, t, x0)`` → :class:`Profile`

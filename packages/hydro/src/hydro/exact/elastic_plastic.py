@@ -42,8 +42,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.optimize import brentq
 
-from hydro.exact._numerics import RootFindingError, brent
 from hydro.exact.shock_train import Front, PlaneState, ShockTrain, TrainProfile
 from hydro.materials import Material
 from hydro.materials.eos import pressure_derivatives
@@ -124,12 +124,12 @@ class _StressHugoniot:
             if f(self.va - d) > 0.0:
                 return self.va - d
             d = min(2.0 * d, 0.5 * (d + d_max))
-        raise RootFindingError("no shock state found below the maximum compression")
+        raise ValueError("no shock state found below the maximum compression")
 
     def state(self, f: Callable[[float], float], hi: float) -> tuple[float, PlaneState]:
         """(ground-frame speed, state) of the shock whose volume is the root of f below `hi`
         (f(hi) < 0)."""
-        v = brent(f, self._bracket(f), hi)
+        v = brentq(f, self._bracket(f), hi, xtol=1e-300)
         sigma, p, e = self.stress(v)
         a = self.a
         jump = sigma - a.sigma

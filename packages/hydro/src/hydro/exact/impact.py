@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.optimize import brentq
 
-from hydro.exact._numerics import brent
 from hydro.exact.elastic_plastic import elastic_plastic_piston
 from hydro.exact.piston import porous_piston
 from hydro.exact.shock_train import Front, PlaneState, ShockTrain, TrainProfile
@@ -85,6 +85,6 @@ def planar_impact(flyer: Material, target: Material, speed: float) -> PlanarImpa
     def mismatch(u: float) -> float:
         return _sigma(target, u) - _sigma(flyer, v - u)
 
-    up = brent(mismatch, 0.0, v)
+    up = brentq(mismatch, 0.0, v, xtol=1e-300)
     t_train, f_train = piston_train(target, up), piston_train(flyer, v - up)
     return PlanarImpact(v, up, 0.5 * (t_train.final.sigma + f_train.final.sigma), t_train, f_train)

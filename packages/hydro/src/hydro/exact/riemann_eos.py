@@ -4,14 +4,16 @@ Each side is a material with its own EoS, given as vectorised callables p(ρ, e)
 nothing else about the EoS is assumed. The star pressure p* is the root of
 f_L(p) + f_R(p) + u_R − u_L = 0, with the velocity-change function of side K built from
 
-- the **shock branch** (p > p_K): the Rankine–Hugoniot energy jump
-  e − e_K = ½ (p + p_K)(1/ρ_K − 1/ρ) turns p(ρ, e) = p into one equation in ρ, solved by Brent's
-  method on a bracket grown from ρ_K; then f_K = √((p − p_K)(1/ρ_K − 1/ρ)) and the shock moves at
-  u_K ∓ m/ρ_K with mass flux m = √((p − p_K)/(1/ρ_K − 1/ρ));
+- the **shock branch** (p > p_K): the Rankine–Hugoniot energy jump e − e_K = ½ (p + p_K)(1/ρ_K −
+  1/ρ) turns p(ρ, e) = p into one equation in ρ, solved by Brent's method
+  (`scipy.optimize.brentq`) on a bracket grown from ρ_K; then f_K = √((p − p_K)(1/ρ_K − 1/ρ))
+  and the shock moves at u_K ∓ m/ρ_K with mass flux m = √((p − p_K)/(1/ρ_K − 1/ρ));
 - the **rarefaction branch** (p ≤ p_K): the isentrope de = p/ρ² dρ with the Riemann invariant
   du = ∓ c/ρ dρ, integrated with pressure as the independent variable (dρ/dp = 1/c²,
-  de/dp = p/(ρc)², f_K = ∫ dp/(ρc)) by an adaptive Dormand–Prince integrator; inside the fan
-  the state is found where the characteristic speed u ∓ c equals ξ = (x − x0)/t.
+  de/dp = p/(ρc)², f_K = ∫ dp/(ρc)) by an adaptive Dormand–Prince 8(5,3) integrator
+  (`scipy.integrate.solve_ivp`, DOP853); inside the fan the state is the dense output at the
+  pressure where the characteristic speed u ∓ c equals ξ = (x − x0)/t, found on a bracket of
+  one step of the path (`scipy.optimize.elementwise.find_root`).
 
 Assumptions: both EoS are convex (the fundamental derivative is positive) so that each wave is a
 single shock or a single rarefaction and f is monotone, and c² > 0 on the states visited. The
@@ -31,15 +33,9 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import OptimizeResult, brentq, elementwise
 
-from hydro.exact._numerics import (
-    IntegrationError,
-    OdePath,
-    RootFindingError,
-    brent,
-    dopri45,
-    rk4_vectorised,
-)
 from hydro.exact.riemann_common import LEFT, RIGHT, FloatArray, RiemannSolution, Wave
 
 
@@ -103,11 +99,24 @@ class _Branches:
         c = self.state.eos.sound_speed(rho, e)
         return np.array([1.0 / c**2, p / (rho * c) ** 2, 1.0 / (rho * c)])
 
-    def isentrope(self, p: float, nodes: int = 1) -> OdePath:
-        """Integrate the isentrope from the initial state down to pressure ``p``."""
+    def isentrope(self, p: float, nodes: int = 1) -> OptimizeResult:
+        """Integrate the isentrope from the initial state down to pressure ``p`` (DOP853).
+
+        At least ``nodes`` steps; the result's ``sol`` is the dense output between them.
+        Raises ValueError where the integration cannot reach ``p``.
+        """
         y0 = np.array([self.state.rho, self.state.e, 0.0])
         max_step = abs(p - self.p0) / nodes
-        return dopri45(self.rhs, self.p0, p, y0, rtol=self.rtol, atol=1e-300, max_step=max_step)
+        # a first step of 1e-3 of the span: scipy's own guess divides by atol (1e-300 here)
+        path = solve_ivp(self.rhs, (self.p0, p), y0, method="DOP853", rtol=self.rtol,
+                         atol=1e-300, max_step=max_step, first_step=1e-3 * abs(p - self.p0),
+                         dense_output=True)
+        if not (path.success and np.all(np.isfinite(path.y[:, -1]))):
+            raise ValueError(
+                f"the isentrope from rho={self.state.rho}, e={self.state.e} cannot be followed "
+                f"down to p={p} (the EoS sound speed is not real there?): {path.message}"
+            )
+        return path
 
     def hugoniot_density(self, p: float) -> float:
         """Density behind a shock from the initial state to pressure ``p`` > p_K."""
@@ -126,9 +135,9 @@ class _Branches:
                 step *= 0.5
                 continue
             if g_hi > 0.0:
-                return brent(g, lo, hi, rtol=1e-15)
+                return brentq(g, lo, hi, xtol=1e-300)
             lo, step = hi, 2.0 * step
-        raise RootFindingError(f"could not bracket the Hugoniot density for p = {p}")
+        raise ValueError(f"could not bracket the Hugoniot density for p = {p}")
 
     def f(self, p: float) -> float:
         """Velocity change across the side's wave for star pressure ``p`` (cm/s)."""
@@ -137,13 +146,7 @@ class _Branches:
             return float(np.sqrt((p - self.p0) * (1.0 / self.state.rho - 1.0 / rho)))
         if p == self.p0:
             return 0.0
-        try:
-            return float(self.isentrope(p).y[2, -1])
-        except IntegrationError as err:
-            raise ValueError(
-                f"the isentrope from rho={self.state.rho}, e={self.state.e} cannot be followed "
-                f"down to p={p} (the EoS sound speed is not real there?): {err}"
-            ) from err
+        return float(self.isentrope(p).y[2, -1])
 
 
 class EosRiemann(RiemannSolution):
@@ -164,10 +167,10 @@ class EosRiemann(RiemannSolution):
         def f(p: float) -> float:
             return bl.f(p) + br.f(p) + du
 
-        self.p_star = brent(f, *self._bracket(f, p_floor), rtol=1e-14)
+        self.p_star = brentq(f, *self._bracket(f, p_floor), xtol=1e-300, rtol=1e-14)
         fl, fr = bl.f(self.p_star), br.f(self.p_star)
         self.u_star = 0.5 * (left.u + right.u) + 0.5 * (fr - fl)
-        self._paths: list[OdePath | None] = [None, None]
+        self._paths: list[OptimizeResult | None] = [None, None]
         self.left = self._wave(LEFT)
         self.right = self._wave(RIGHT)
         self.left_state = (left.rho, left.u, bl.p0, left.e)
@@ -225,18 +228,16 @@ class EosRiemann(RiemannSolution):
         order = np.argsort(lam)
         k = np.clip(np.searchsorted(lam[order], xi), 1, lam.size - 1)
         i0, i1 = order[k - 1], order[k]
-        start = np.minimum(i0, i1)  # the path node from which each query is integrated
-        p_lo, p_hi = path.t[i0], path.t[i1]  # λ(p_lo) ≤ ξ ≤ λ(p_hi)
+        p_lo, p_hi = path.t[i0], path.t[i1]  # λ(p_lo) ≤ ξ ≤ λ(p_hi), one step of the path
 
-        def state_at(p: FloatArray) -> FloatArray:
-            return rk4_vectorised(b.rhs, path.t[start], p, path.y[:, start], steps=6)
+        def mismatch(p: FloatArray, xi: FloatArray) -> FloatArray:
+            return self._characteristic(side, p, path.sol(p)) - xi
 
-        for _ in range(55):  # bisection on p inside one accepted step of the path
-            mid = 0.5 * (p_lo + p_hi)
-            below = self._characteristic(side, mid, state_at(mid)) < xi
-            p_lo, p_hi = np.where(below, mid, p_lo), np.where(below, p_hi, mid)
-        p = 0.5 * (p_lo + p_hi)
-        y = state_at(p)
+        root = elementwise.find_root(mismatch, (p_lo, p_hi), args=(xi,))
+        if not np.all(root.success):
+            raise ValueError(f"no fan state found for xi = {xi[~root.success]}")
+        p = root.x
+        y = path.sol(p)
         sign = -1.0 if side == LEFT else 1.0
         return y[0], b.state.u + sign * y[2], p, y[1]
 

@@ -24,8 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
-from hydro.exact._numerics import brent
 from hydro.exact.riemann_common import (
     LEFT,
     RIGHT,
@@ -136,7 +136,7 @@ class StiffenedGasRiemann(RiemannSolution):
 
         p_min = max(-eos_left.p_inf, -eos_right.p_inf)
         lo, hi = _bracket(f, p_min, max(left.p, right.p))
-        self.p_star = brent(f, lo, hi)
+        self.p_star = brentq(f, lo, hi, xtol=1e-300)
         self.u_star = 0.5 * (left.u + right.u) + 0.5 * (sr.f(self.p_star) - sl.f(self.p_star))
         self.left = sl.wave(self.p_star, self.u_star, LEFT)
         self.right = sr.wave(self.p_star, self.u_star, RIGHT)

@@ -17,11 +17,11 @@ writing s = ln λ, κ = (δ − 1)/δ = −ν/2, gives the autonomous system
     dW/ds = −(m + 1) W − (W − 1) L,   d ln G/ds = L,   d ln P/ds = γ L − 2κ/(W − 1),
 
 (m = ν − 1) started from the strong-shock jump conditions at λ = 1,
-W = P = 2/(γ + 1), G = (γ + 1)/(γ − 1), and integrated inward with the package's adaptive
-Dormand–Prince integrator. In these variables the centre is a fixed point (W → 1/γ, P → const,
-G ∝ λ^(ν/(γ−1))), a saddle: the integration stops where the path is closest to it (|W − 1/γ|
-≲ 1e-9 for 1.1 ≤ γ ≤ 5/3, ≤ 1e-6 required) and the core power laws take over inside. Along
-the way it accumulates the energy and mass integrals
+W = P = 2/(γ + 1), G = (γ + 1)/(γ − 1), and integrated inward with SciPy's adaptive
+Dormand–Prince 8(5,3) integrator (`solve_ivp`, DOP853). In these variables the centre is a
+fixed point (W → 1/γ, P → const, G ∝ λ^(ν/(γ−1))), a saddle: the integration stops where the
+path is closest to it (|W − 1/γ| ≲ 1e-9 for 1.1 ≤ γ ≤ 5/3, ≤ 1e-6 required) and the core
+power laws take over inside. Along the way it accumulates the energy and mass integrals
 
     α = δ² σ_ν ∫₀¹ (½ G λ² W² + P/(γ − 1)) λ^m dλ,    ∫₀¹ G λ^m dλ = 1/ν (mass check),
 
@@ -49,8 +49,7 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-
-from hydro.exact._numerics import IntegrationError, OdePath, dopri45, refine_path
+from scipy.integrate import OdeSolution, solve_ivp
 
 FloatArray = NDArray[np.float64]
 SedovGeometry = Literal["planar", "cylindrical", "spherical"]
@@ -73,6 +72,15 @@ class SedovProfile:
 
 
 @dataclass(frozen=True)
+class _Path:
+    """The integrated trajectory: its last node ``s_end``, ``y_end`` and its dense output."""
+
+    s_end: float
+    y_end: FloatArray
+    dense: OdeSolution
+
+
+@dataclass(frozen=True)
 class Sedov:
     """Sedov–Taylor blast of energy ``energy`` in gas ``gamma``, density ``rho0``.
 
@@ -83,7 +91,7 @@ class Sedov:
     gamma: float = 1.4
     energy: float = 1.0
     rho0: float = 1.0
-    _path: OdePath = field(init=False, repr=False, compare=False)
+    _path: _Path = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if self.geometry not in _NU:
@@ -96,24 +104,26 @@ class Sedov:
                 raise ValueError(f"{name} must be positive and finite, got {value}")
         object.__setattr__(self, "_path", self._integrate())
 
-    def _integrate(self) -> OdePath:
+    def _integrate(self) -> _Path:
         """Integrate inward from the shock until the core fixed point W = 1/γ is reached.
 
         The centre is a saddle of the system: the Sedov trajectory is the one that ends on it,
         and round-off excites the other branch, which grows like λ^(−ν) inward. The integration
-        therefore goes in chunks of Δs = 0.5 and keeps the path up to the node closest to the
-        fixed point; inside, the core power laws hold to that node's accuracy.
+        therefore goes in chunks of Δs = 0.5 (`scipy.integrate.solve_ivp`, DOP853) and keeps the
+        path up to the node closest to the fixed point; inside, the core power laws hold to that
+        node's accuracy.
         """
         g = self.gamma
         y = np.array([2.0 / (g + 1.0), np.log((g + 1.0) / (g - 1.0)), np.log(2.0 / (g + 1.0)),
                       0.0, 0.0, 0.0])
-        chunks: list[OdePath] = []
+        chunks = []
         s, best = 0.0, np.inf
         while s > _S_MIN:
             s_next = max(s - 0.5, _S_MIN)
-            try:
-                chunk = dopri45(self._rhs, s, s_next, y, rtol=1e-12, atol=1e-14, max_step=0.05)
-            except IntegrationError:
+            with np.errstate(all="ignore"):  # a diverging core branch is detected below
+                chunk = solve_ivp(self._rhs, (s, s_next), y, method="DOP853", rtol=1e-12,
+                                  atol=1e-14, max_step=0.05, first_step=5e-4, dense_output=True)
+            if not (chunk.success and np.all(np.isfinite(chunk.y[:, -1]))):
                 break
             chunks.append(chunk)
             s, y = s_next, chunk.y[:, -1]
@@ -123,7 +133,7 @@ class Sedov:
             best = min(best, deviation)
         t = np.concatenate([chunks[0].t] + [c.t[1:] for c in chunks[1:]])
         ys = np.concatenate([chunks[0].y] + [c.y[:, 1:] for c in chunks[1:]], axis=1)
-        ks = np.concatenate([chunks[0].dydt] + [c.dydt[:, 1:] for c in chunks[1:]], axis=1)
+        dense = OdeSolution(t, [piece for c in chunks for piece in c.sol.interpolants])
         end = int(np.argmin(np.abs(ys[_W] - 1.0 / g))) + 1
         if abs(ys[_W, end - 1] - 1.0 / g) > _CORE_TOLERANCE:
             raise ValueError(
@@ -131,7 +141,7 @@ class Sedov:
                 f"the core fixed point W = 1/gamma (closest |W - 1/gamma| = "
                 f"{abs(ys[_W, end - 1] - 1.0 / g):.1e}); very stiff gases are not supported"
             )
-        return OdePath(t[:end], ys[:, :end], ks[:, :end])
+        return _Path(float(t[end - 1]), ys[:, end - 1], dense)
 
     @property
     def nu(self) -> int:
@@ -164,8 +174,8 @@ class Sedov:
 
     def _integrals(self) -> tuple[float, float, float]:
         """(kinetic, internal, mass) similarity integrals over 0 ≤ λ ≤ 1, with the core tail."""
-        y = self._path.y[:, -1]
-        lam, nu, g = np.exp(self._path.t[-1]), self.nu, self.gamma
+        y = self._path.y_end
+        lam, nu, g = np.exp(self._path.s_end), self.nu, self.gamma
         gg, pp = np.exp(y[_LNG]), np.exp(y[_LNP])
         exp_g = nu / (g - 1.0)  # G ∝ λ^(ν/(γ−1)) inside the core
         tail_int = pp / (g - 1.0) * lam**nu / nu  # P ≈ const
@@ -204,9 +214,9 @@ class Sedov:
         lam = np.atleast_1d(np.asarray(lam, dtype=float))
         if np.any((lam < 0.0) | (lam > 1.0)):
             raise ValueError("lambda = r/R must lie in [0, 1]")
-        s_min = self._path.t[-1]
+        s_min = self._path.s_end
         s = np.log(np.maximum(lam, np.exp(s_min)))
-        y = refine_path(self._rhs, self._path, s, steps=4)
+        y = self._path.dense(s) if s.size else np.empty((len(self._path.y_end), 0))
         gg, w, pp = np.exp(y[_LNG]), y[_W], np.exp(y[_LNP])
         core = lam < np.exp(s_min)
         if np.any(core):  # inside the integrated path: the limiting power laws of the centre
