@@ -5,10 +5,10 @@ from __future__ import annotations
 import tomllib
 
 import pytest
+import tomli_w
 
 from hydro import SceneError, load_scene
 from hydro.scene import scene_from_document
-from hydro.scene.toml_writer import dumps
 from hydro.scenes import builtin_scene_text, builtin_scenes
 from hydro.scenes import flyer_plate as fp
 
@@ -57,10 +57,10 @@ def test_resolved_toml_round_trips(tmp_path):
     assert again.region("flyer").velocity_z == -1.0e5 and again.grid.nr == 8
 
 
-def test_toml_writer_round_trips_builtin_documents():
+def test_tomli_w_round_trips_builtin_documents():
     for name in builtin_scenes():
         document = tomllib.loads(builtin_scene_text(name))
-        assert tomllib.loads(dumps(document)) == document
+        assert tomllib.loads(tomli_w.dumps(document)) == document
 
 
 def _document() -> dict:

@@ -9,6 +9,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import tomli_w
+
 from hydro import materials as mat
 from hydro.scene import checks
 from hydro.scene.errors import SceneError
@@ -29,7 +31,6 @@ from hydro.scene.model import (
     TimeControl,
 )
 from hydro.scene.overrides import apply_overrides
-from hydro.scene.toml_writer import dumps
 from hydro.scenes import builtin_scene_text, builtin_scenes
 
 TOP_LEVEL_KEYS = (
@@ -106,7 +107,7 @@ def scene_from_document(document: Mapping[str, Any], default_name: str = "scene"
         output=output,
         gauges=gauges,
         solver=solver,
-        toml=dumps(document),
+        toml=tomli_w.dumps(document),
     )
 
 
