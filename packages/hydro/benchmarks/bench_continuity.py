@@ -1,4 +1,4 @@
-"""Benchmark: is the map aluminium parameter → density field continuous? (issue 18)
+"""Benchmark: is the map aluminium parameter → density field continuous?
 
 Run as `python packages/hydro/benchmarks/bench_continuity.py [NR]`; prints one markdown
 section. For the flyer plate at NR × (NR · 122/16) (default 16 × 122) at each of the three
@@ -47,7 +47,7 @@ def main() -> None:
         for parameter in PARAMETERS:
             rows += _rows(f"flyer {nr} × {nz}, {velocity}",
                           sensitivity(scene, parameter, STEPS, times=TIMES))
-    print("## Continuity of the parameter → density map (issue 18)\n")
+    print("## Continuity of the parameter → density map\n")
     print("Aluminium partial density change for a relative parameter step of 1e-9 (RMS, max) "
           "and 1e-6 (RMS), and their ratio; 'bar' is RMS ≤ 1e-6, max ≤ 1e-4 g/cm³ and ratio "
           f"in [100, 10000]. Wall time {time.perf_counter() - start:.0f} s.\n")

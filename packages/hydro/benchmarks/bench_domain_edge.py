@@ -1,8 +1,8 @@
-"""Benchmark: how much the flyer plate's domain edge at r = 1.6 cm matters (issue 18, item 5).
+"""Benchmark: how much the flyer plate's domain edge at r = 1.6 cm matters.
 
 Run as `python packages/hydro/benchmarks/bench_domain_edge.py [NR]` (default 32; NZ = NR ·
 122/16). For the high and low speeds it runs the scene with its case faces as `outflow`
-sides (the scene before issue 18) and as `free` sides (the scene now), and with the grid
+sides (the scene before) and as `free` sides (the scene now), and with the grid
 widened by void to r = 2.4 cm at the same cells (1.5 NR columns, outer side `outflow`), and
 prints the aluminium partial density difference at 12 µs on the paper's cells (r < 1.6 cm):
 L1 (volume weighted) and the RMS and L∞ over the paper's region of interest of that speed.
@@ -35,7 +35,7 @@ def _aluminium(velocity: str, nr: int, nz: int, extra: dict) -> tuple[np.ndarray
 def main() -> None:
     nr = int(sys.argv[1]) if len(sys.argv) > 1 else 32
     nz = round(nr * 122 / 16)
-    print("## Flyer plate: the domain's edge at r = 1.6 cm (issue 18, item 5)\n")
+    print("## Flyer plate: the domain's edge at r = 1.6 cm\n")
     print("Aluminium partial density at 12 µs on the paper's cells (r < 1.6 cm) against the same "
           "grid widened by void to r = 2.4 cm (g/cm³): L1 volume weighted, RMSE and L∞ over the "
           "paper's ROI of the speed; the case faces as `outflow` sides (before) and as `free` "

@@ -1,4 +1,4 @@
-"""What accuracy costs in time on the paper's flyer plate (issue 4 item 7).
+"""What accuracy costs in time on the paper's flyer plate.
 
 Run as `python packages/hydro/benchmarks/bench_flyer_accuracy.py`; prints one markdown section
 and draws packages/hydro/docs/figures/flyer_accuracy.png.
@@ -172,7 +172,7 @@ def main() -> None:
         wall, steps = reference_cost(velocity)
         print(f"| {velocity} | {REFERENCE[0]} × {REFERENCE[1]} (reference) | 0.5 | 2nd order "
               f"| 0 | 0 | {wall:.0f} | {steps} |")
-    print("\nTarget (issue 4 item 7): a table from which to choose the dataset resolution; "
+    print("\nTarget: a table from which to choose the dataset resolution; "
           "the recommendation is in packages/hydro/docs/flyer_plate.md.")
     sys.stdout.flush()
 

@@ -1,4 +1,4 @@
-"""Speed of the paper's flyer plate at its resolution (issue 4 item 8).
+"""Speed of the paper's flyer plate at its resolution.
 
 Run as `python packages/hydro/benchmarks/bench_flyer_speed.py`; prints one markdown section.
 
@@ -83,7 +83,7 @@ print(json.dumps({"wall": wall, "steps": steps, "cells": 64 * 488,
                   "kernels": totals, "calls": counts, "profile_steps": sim.stats.steps}))
 """
 
-BAR_S = 12.0  # issue 4 item 8: at most 12 s wall on one core
+BAR_S = 12.0  # the bar: at most 12 s wall on one core
 TARGET_S = 5.0
 MEMORY_MB = 300.0
 TOP = 15  # kernels listed
@@ -133,7 +133,7 @@ def main() -> None:
           f"{rest / total:.1%} |")
     print(f"| Python dispatch between kernels | | "
           f"{(total - inside) / m['profile_steps'] * 1e3:.2f} | {(total - inside) / total:.1%} |")
-    print(f"\nTarget (issue 4 item 8): ≤ {BAR_S:g} s (3e6 cell-steps/s), aim {TARGET_S:g} s; "
+    print(f"\nTarget: ≤ {BAR_S:g} s (3e6 cell-steps/s), aim {TARGET_S:g} s; "
           f"memory < {MEMORY_MB:g} MB above the interpreter with its imports.")
 
 

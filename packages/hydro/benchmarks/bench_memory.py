@@ -1,4 +1,4 @@
-"""Peak memory of a run above the interpreter with its imports loaded (issue 3 / issue 4 bar:
+"""Peak memory of a run above the interpreter with its imports loaded (the bar:
 < 300 MB for the 64 × 488 flyer plate).
 
 Each case runs in its own child interpreter: import hydro, run the scene once on a tiny grid

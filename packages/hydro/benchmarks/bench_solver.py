@@ -23,11 +23,11 @@ import time
 
 NR, NZ = 64, 488
 STEPS = 300
-#: issue 3's bar for the single-material path (set as 'within 2x of CloverLeaf's 4.8e7'; that
-#: figure was wrong: CloverLeaf_ref's Fortran kernels run this grid at 9-10e6 here, issue 15)
+#: the bar for the single-material path (set as 'within 2x of CloverLeaf's 4.8e7'; that
+#: figure was wrong: CloverLeaf_ref's Fortran kernels run this grid at 9-10e6 here)
 TARGET = 2.4e7
-FIRST_BAR = 3.0e6  # issue 3's first bar (multi-material case)
-MULTI_AIM = 1.0e7  # issue 3's aim for the multi-material path
+FIRST_BAR = 3.0e6  # the first bar (multi-material case)
+MULTI_AIM = 1.0e7  # the aim for the multi-material path
 
 _SETUP = f"""
 from hydro import load_scene
@@ -120,11 +120,11 @@ def main() -> None:
     print(f"\nThe same tube costs {multi / single:.1f}× more per cell-step on the "
           f"multi-material path; the steel's strength costs the flyer plate "
           f"{stressed / plain:.2f}× per step (a scene without strength runs no stress code). "
-          "Targets (issue 3): multi-material flyer plate at least "
+          "Targets: multi-material flyer plate at least "
           f"{FIRST_BAR:.2g} cell-steps/s/core (aim {MULTI_AIM:.2g}); single-material path "
-          f"toward {TARGET:.2g} (issue 3's bar; CloverLeaf_ref's Fortran kernels, "
-          "-O3 -march=native, one thread, run this grid at 9–10e6 on this kind of machine: "
-          "issue 15). Measured on a 2-core "
+          f"toward {TARGET:.2g} (the bar; CloverLeaf_ref's Fortran kernels, "
+          "-O3 -march=native, one thread, run this grid at 9–10e6 on this kind of machine). "
+          "Measured on a 2-core "
           "machine shared with other jobs, so rates vary by up to ~2× between runs.")
 
 

@@ -1,4 +1,4 @@
-"""Tabulated vs analytic Mie–Grüneisen aluminium (issue 13 item 4): how far the table moves a run.
+"""Tabulated vs analytic Mie–Grüneisen aluminium: how far the table moves a run.
 
 Run as `python packages/hydro/benchmarks/bench_table_eos.py [--quick]`; prints markdown tables
 (the numbers of docs/materials.md, "Tabulated EoS").

@@ -1,4 +1,4 @@
-"""Issue 18: the map aluminium parameter → density field is continuous.
+"""The map aluminium parameter → density field is continuous.
 
 `hydro.sensitivity` runs a scene with a parameter multiplied by 1 + h for h = 1e-9 and 1e-6:
 a continuous, piecewise-smooth map responds linearly, so the 1e-6 response is ~1000 × the
@@ -45,7 +45,7 @@ def test_the_flyer_plate_column_responds_linearly_to_gamma0(velocity):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="issue 18 open: at low and medium speed the column's response "
+@pytest.mark.xfail(reason="open: at low and medium speed the column's response "
                           "stops being linear after ~8 µs (ratio 6-30)", strict=False)
 @pytest.mark.parametrize("velocity", ["low", "medium"])
 def test_the_flyer_plate_column_is_continuous_to_12_us(velocity):
@@ -77,7 +77,7 @@ def test_the_flyer_plate_16x122_at_the_high_speed_is_continuous_to_12_us(paramet
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="issue 18 open: at low and medium speed the response at 12 µs is "
+@pytest.mark.xfail(reason="open: at low and medium speed the response at 12 µs is "
                           "within the RMS and cell bounds but not linear (ratio 4-60): round-off "
                           "growing in the porous sample next to the case wall; see "
                           "docs/solver.md 'Continuity'", strict=False)

@@ -1,4 +1,4 @@
-"""Hard cases of the flyer plate stay numerically stable (issue 4 item 6).
+"""Hard cases of the flyer plate stay numerically stable.
 
 The paper's scene is run at reduced resolution to 12 µs over corners of its 9-parameter
 aluminium box (`parameter_box`) and at every impact speed, and for three harsher set-ups: a

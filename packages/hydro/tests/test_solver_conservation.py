@@ -117,7 +117,7 @@ def test_outflow_lets_a_shock_leave_and_books_the_mass():
     balance = ds.total_mass.values - ds.boundary_mass_in.values
     np.testing.assert_allclose(balance, initial, rtol=1e-12)
     assert ds.boundary_mass_in.values[-1] < 0.0  # mass did leave
-    # energy, with what crossed the sides counted (issue 3: drift ≤ 1%; measured 2e-4)
+    # energy, with what crossed the sides counted (required: drift ≤ 1%; measured 2e-4)
     energy0 = SOD_ENERGY / 0.01 * 0.005
     crossed = (ds.boundary_internal_energy_in + ds.boundary_kinetic_energy_in
                + ds.boundary_work_in).values

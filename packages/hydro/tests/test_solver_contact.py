@@ -1,4 +1,4 @@
-"""Issue 18, item 4: contact must not start before the flyer reaches the target.
+"""Contact must not start before the flyer reaches the target.
 
 The flyer-plate column (`flyer_plate.planar_column`, planar, with the steel's strength, the
 aluminium's porosity and the tension cutoffs) with ce = 4e5 cm/s: the steel crosses the 0.1 cm
@@ -45,7 +45,7 @@ def _front_lead(speed: float, nz: int, after: float = 1.5e-6) -> float:
     return (GAP_TOP - precursor.speed * after - z_front) / scene.grid.dz
 
 
-@pytest.mark.xfail(reason="issue 18 item 4 open: the node above the target moves with the "
+@pytest.mark.xfail(reason="open: the node above the target moves with the "
                           "steel before contact", strict=True)
 @pytest.mark.parametrize("speed", [5.0e4, 1.0e5])
 @pytest.mark.parametrize("nz", [122, 244])

@@ -3,7 +3,7 @@
 Two steel slabs meet at z = 1 cm with ∓v. By symmetry the interface is at rest and each side
 carries a shock whose state is the Hugoniot state at particle speed v, which
 `hydro.materials.hugoniot_state` computes independently from the same EoS. The plateau
-between the two shocks must match it (issue 3 asks 1% for Mie–Grüneisen problems): pressure
+between the two shocks must match it (1% is asked for Mie–Grüneisen problems): pressure
 and interface velocity everywhere on it, density away from the impact plane (wall heating).
 """
 

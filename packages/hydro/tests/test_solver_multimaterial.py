@@ -2,7 +2,7 @@
 
 * translating block (scene `translating_block`): both materials at their reference state, so
   the exact solution is the initial state moved by v t — pressure zero, velocity uniform, the
-  block's volume constant, its edges sharp (issue 3: |P| ≤ 1e-6 ρ0 cs², velocity to 1e-6
+  block's volume constant, its edges sharp (required: |P| ≤ 1e-6 ρ0 cs², velocity to 1e-6
   relative, volume to 1e-10, at most two mixed cells across an edge);
 * two-material Mie–Grüneisen Riemann problem (scene `riemann_steel_aluminium`) against
   `hydro.exact.eos_riemann`, and the planar steel-on-aluminium impact with void behind the
@@ -213,7 +213,7 @@ def test_a_non_finite_material_state_stops_the_run_naming_the_cell():
 
 def test_three_material_flyer_plate_runs_to_12_microseconds_at_low_resolution():
     doc = tomllib.loads(builtin_scene_text("flyer_plate"))
-    for material in doc["materials"].values():  # porosity and strength are issue 4
+    for material in doc["materials"].values():  # porosity and strength are tested elsewhere
         material.pop("porosity", None)
         material.pop("strength", None)
     doc["grid"].update(nr=16, nz=122)

@@ -1,5 +1,5 @@
-"""The ghost cells of an outflow side move along it what the boundary cells move (issue 4,
-the low-speed flyer plate at 64 × 488 failing at 9.74 µs, docs/flyer_plate.md "Second solver
+"""The ghost cells of an outflow side move along it what the boundary cells move (the
+low-speed flyer plate at 64 × 488 failing at 9.74 µs, docs/flyer_plate.md "Second solver
 bug").
 
 The ghost column's z-face fluxes came from the ghost cell's own PLIC reconstruction; the

@@ -111,7 +111,7 @@ def test_scenes_the_solver_cannot_run_yet_raise_not_implemented(overrides, featu
     assert isinstance(info.value, UnsupportedSceneError)
 
 
-# porosity and strength run since issue 4 (tests/test_solver_porosity*.py,
+# porosity and strength run now (tests/test_solver_porosity*.py,
 # tests/test_solver_strength*.py)
 
 

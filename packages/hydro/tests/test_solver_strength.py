@@ -4,7 +4,7 @@ and the elastic–plastic piston against `hydro.exact.elastic_plastic_piston`.
 The piston (`scenes/elastic_plastic_piston.toml`: solid aluminium, ν = 0.33, Y = 3e9 dyne/cm²,
 moving at 3e4 cm/s onto a wall) must give the elastic precursor's speed (the exact elastic
 shock, and √((K + 4G/3)/ρ0) of linear elasticity) and amplitude, the plastic wave's speed and
-the final state within 2% (issue 4).
+the final state within 2%.
 """
 
 from __future__ import annotations

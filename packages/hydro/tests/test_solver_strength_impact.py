@@ -5,7 +5,7 @@ Mises strength, the other none. The mixed cell at the interface holds a material
 strength next to one with it (cell stress Σ f_m s_m, docs/solver.md "Strength"). Away from the
 waves (8 cells and more from every exact front and from the interface) the longitudinal stress
 σ = P − s_zz, the density and the velocity must match the exact wave trains within 2%
-(issue 4's bar for strength): the elastic precursor and the plastic wave on the strength side,
+(the bar for strength): the elastic precursor and the plastic wave on the strength side,
 one shock on the other, and the interface velocity and stress of the impedance match.
 """
 

@@ -1,6 +1,6 @@
 """The paper's planar impact: 4130 steel with von Mises strength on porous 2024 aluminium.
 
-Issue 4, item 3: at 5e5 and 5e4 cm/s (the paper's high and low flyer speeds), planar, the
+At 5e5 and 5e4 cm/s (the paper's high and low flyer speeds), planar, the
 shocked aluminium's density and pressure and the interface velocity must match the impedance
 match with the porous Hugoniot within 2%, with the steel's strength in the exact solution
 (`hydro.exact.planar_impact`: the steel's elastic precursor and plastic wave, σ = P + 2Y/3

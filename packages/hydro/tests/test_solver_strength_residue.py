@@ -1,4 +1,4 @@
-"""A round-off mass of a strength material must not reach its stress (issue 4, the flyer-plate
+"""A round-off mass of a strength material must not reach its stress (the flyer-plate
 blow-up at a corner of the paper's box).
 
 A round-off velocity (1e-309 cm/s) at the steel case wall fluxed a subnormal steel mass
@@ -83,7 +83,7 @@ def test_update_stress_gives_an_absent_material_exactly_zero_even_from_garbage()
 
 
 @needs_jit
-def test_flyer_plate_at_the_box_corner_of_issue_4_stays_finite():
+def test_flyer_plate_at_the_paper_box_corner_stays_finite():
     """The reported vector (high speed, 16 × 122) died at step 10, t = 0.35 µs."""
     vec = {"rho0": 2.707, "rho_p": 2.1, "cs": 525000.0, "s": 1.32, "gamma0": 2.48,
            "ps": 4.5e9, "pe": 4.0e8, "ce": 1.5e5, "n": 2.2}

@@ -1,4 +1,4 @@
-"""Continuity check of the map parameter → density field (issue 18).
+"""Continuity check of the map parameter → density field.
 
 Inference treats a run as a function of the material parameters. `sensitivity(scene,
 parameter)` runs the scene once as given and once per relative step h with the parameter

@@ -27,7 +27,7 @@ then a Newton iteration runs inside it, kept in the bracket [T_lo, T_hi] that ea
 sign narrows (bisection where a step would leave it). It ends when the step falls below
 `TOL_STEP` h_T: the error Newton leaves is then ≈ (step)² C_v'/(2 C_v) ~ 1e-24 h_T, far under
 the round-off of T, so where it ends cannot change the answer above round-off (the continuity
-requirement of issue 18); on a node the two neighbouring intervals give the same root because
+requirement); on a node the two neighbouring intervals give the same root because
 Ẽ is continuous there. `energy_from_pressure` solves P̃(ρ, T) = P the same way.
 
 Continuations. Beyond the edge isotherms T_0 and T_last (E < E_0(ρ) = Ẽ(ρ, T_0) or

@@ -25,7 +25,7 @@ the outermost column (r = 1.575 cm, where the case wall and the aluminium move b
 the impact) heated its aluminium from 6e10 to 2e11 erg/g (c = 1.4–1.9e6 cm/s) and set the
 time step from 3 µs on: 1,407 steps at 64 × 488 and the high speed, 816 with this rule.
 
-The switch is a blend, not a sign test (issue 18): a node's weight is
+The switch is a blend, not a sign test: a node's weight is
 w = min(max(into · u_normal / `U_FREE`, 0), 1) (times the mass test), the node halo gives it
 w × its own velocity + (1 − w) × the copy, and the boundary work weighs its faces by 1 − w.
 With the sign test the round-off velocity (~1e-11 cm/s) of the quiet case bottom at z = 0

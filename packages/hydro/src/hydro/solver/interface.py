@@ -15,7 +15,7 @@ fluxes are normalised to the face's volume flux, `mixed_remap`).
 A phase with zero gradient in a mixed cell (no neighbour tells where it is) gets a = b = 0 and
 is fluxed in proportion to its fraction (SLIC-like uniform mixing); so are pure and empty cells.
 
-Every rule here is continuous in the fractions (issue 18): a gradient |∇f|₁ below `GRAD_FULL`
+Every rule here is continuous in the fractions: a gradient |∇f|₁ below `GRAD_FULL`
 (round-off, or a trace in the neighbours) blends the PLIC share with the uniform one in
 proportion to |∇f|₁ / `GRAD_FULL` — the blend weight is stored as |a| + |b| ≤ 1 — instead of
 switching from "no normal" to a full-strength normal of arbitrary direction at |∇f| = 0; the

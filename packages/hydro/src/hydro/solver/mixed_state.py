@@ -25,7 +25,7 @@ material axis):
   through the faces and in the cells in one sweep (`alpha_remap`).
 
 The bulk arrays of `State` hold the mixture: ρ = Σ f_m ρ_m, E = Σ f_m ρ_m E_m / ρ, P = Σ f_m P_m,
-c = max over present materials. α_m (and the deviatoric stress of issue 4) is per unit mass of
+c = max over present materials. α_m (and the deviatoric stress) is per unit mass of
 its material, so it is fluxed like E_m (mass flux × donor value, `alpha_remap`) and advanced
 with the pressure per material after the Lagrangian closure (`porous_update`).
 """

@@ -18,7 +18,7 @@ distension. Two kernels, both only in the interior cells that hold the material 
 * `porous_eos_present` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
   remapped state (the check at the end of a step, the read-out).
 
-The flat-part rule is continuous in α^n (issue 18): it applied to α^n ≥ α0 only, while a
+The flat-part rule is continuous in α^n: it applied to α^n ≥ α0 only, while a
 state one bit below α0 in tension (the remap's α-mass / mass rounds either way) integrated
 from its own (P^n, α^n), and the two starts differ by the elastic α change over |P^n| —
 ~1e-7 in α, ~1e5 dyne/cm² in P at P^n ≈ −1e5 — so the precursor foot, where the sample
@@ -35,7 +35,7 @@ solid's stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce
 speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous aluminium ahead of a
 precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
 itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The switch is a
-blend, not a sign test (issue 18): c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ `SOLID_FLAT` Pe
+blend, not a sign test: c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ `SOLID_FLAT` Pe
 (1e-4 Pe: the round-off pressures of a resting sample lie well inside this flat part, so their
 noise does not reach c) falling linearly to 0 at P = `SOLID_BLEND` Pe (1e-3 Pe); with the sign
 test the round-off pressure (±1e-4 dyne/cm²) of the unshocked sample

@@ -17,7 +17,7 @@ def single_material(scene: Scene) -> Material:
     used = sorted({region.material for region in scene.regions})
     if len(used) > 1:
         raise UnsupportedSceneError(
-            "multi-material cells", f"regions use {', '.join(used)}; interfaces are issue 3"
+            "multi-material cells", f"regions use {', '.join(used)}; this solver has no interfaces"
         )
     material = scene.materials[used[0]]
     if material.porosity is not None:

@@ -51,7 +51,7 @@ SOLID_TENSION_FRACTION = 0.01
 POROUS_TENSION_FRACTION = 1.0e-3
 _ITER = 80
 #: Bracket width at which `cut_density` stops: round-off, so that where the iteration stops
-#: cannot change the answer above round-off (issue 18; 1e-13 before, a jump of up to 1e-13 in
+#: cannot change the answer above round-off (1e-13 before, a jump of up to 1e-13 in
 #: ρ* between neighbouring inputs); Newton's own fixed point ends it sooner.
 _REL_TOL = 4.0e-16
 

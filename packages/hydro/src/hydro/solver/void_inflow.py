@@ -11,7 +11,7 @@ void in — the body's surface leaves the side — and mass, energy and momentum
 Faces with outward flow keep the zero-gradient ghosts, so outflow is unchanged. A `free` side
 (vacuum beyond it) has void ghosts at every face, in every sweep: a sign test of the flux
 there switched the boundary cell's PLIC normal (Youngs' stencil reads the ghosts) with the
-round-off motion of the case wall's outer face (issue 18). The
+round-off motion of the case wall's outer face. The
 single-material path (`driver.Simulation`, no void phase) keeps the plain zero-gradient side.
 """
 
