@@ -10,12 +10,7 @@ The face α-mass A is the face's material volume times the solid density at the 
 same van Leer face value (`remap.van_leer`, the limiter and swept-fraction factor of the
 density) applied to ρ_s = αρ, its slope weighted by how nearly the material fills the donor
 and both its neighbours along the sweep (`mixed_remap.purity_weight`, as for the density),
-and mass flux × donor α where that weight is 0 (genuinely mixed cells). Why ρ_s and not α:
-P = P̄(ρ_s, E)/α depends on ρ_s through
-the solid's modulus K0 = ρ0 cs², 16× the porous modulus ρ ce² of the aluminium's ce = 1.5e5
-cm/s; with α by donor cell and ρ by van Leer, each sweep put a round-off-sized mismatch into ρ_s
-that the stiff solid turned into pressure, and the noise grew ahead of the precursor (to
-±5e8 dyne/cm² at 2,000 steps). A limited ρ_s stays smooth where ρ_s is smooth.
+and mass flux × donor α where that weight is 0 (genuinely mixed cells).
 
 `slope` (0 for `[solver] remap_order = 1`, `remap` module doc) drops the ρ_s slope term.
 

@@ -17,20 +17,9 @@ with the copy. Nodes moving outward keep the copy, so outflow is unchanged. The 
 no work through the faces of these nodes (`diagnostics.boundary_forces_directional` weighs
 each side face by the share of its two nodes that copy).
 
-Why: with the copy, a receding boundary cell kept the pressure of material beyond the side
-(the transmissive ghost) while void came in through its face, and the void-first closure
-(`mixed_lagrange`) closed that void at the cell's full pressure every step — the nodes'
-kinetic energy turned into heat, a pump driven by the copied velocities. In the flyer plate
-the outermost column (r = 1.575 cm, where the case wall and the aluminium move back in after
-the impact) heated its aluminium from 6e10 to 2e11 erg/g (c = 1.4–1.9e6 cm/s) and set the
-time step from 3 µs on: 1,407 steps at 64 × 488 and the high speed, 816 with this rule.
-
 The switch is a blend, not a sign test: a node's weight is
 w = min(max(into · u_normal / `U_FREE`, 0), 1) (times the mass test), the node halo gives it
 w × its own velocity + (1 − w) × the copy, and the boundary work weighs its faces by 1 − w.
-With the sign test the round-off velocity (~1e-11 cm/s) of the quiet case bottom at z = 0
-decided node by node between the copy and the free node, so a 1e-15 change of a parameter
-changed the flyer plate at 0.3 µs by 1e-10 relative to a 1e-11 change's 1e-12.
 
 Node layout as in `layout`: r-side nodes (k, NG) and (k, NG + nr), z-side nodes (NG, j) and
 (NG + nz, j); the cells around node (k, j) are (k − 1, j − 1), (k − 1, j), (k, j − 1), (k, j).

@@ -3,15 +3,10 @@
 A remap sweep along z also computes the z-face fluxes of the ghost columns beyond the r-sides
 (and a sweep along r those of the ghost rows beyond the z-sides): `momentum.node_masses_z`
 averages them with the boundary column's into the dual mass flux of the boundary nodes, whose
-mass after the sweep is taken from the ghost cells' halo copy of the boundary cell. In the
-multi-material step those ghost fluxes came from the ghost cell's own PLIC reconstruction; on an
-outflow side (a zero-gradient copy) the copy has no gradient across the side, so its interface
-normal, and with it the share of each material in the swept slab, can differ completely from the
-boundary cell's. At 64 × 488 in the low-speed flyer plate a ghost column of the case-wall side
-(r = 1.6) moved 3.3e-6 g of aluminium through a z-face whose interior neighbour moved none, the
-boundary node's pre-sweep mass came out −8.1e-7 g (its real mass 2.7e-13 g), its "lost" kinetic
-energy −1.4e8 erg went by DeBar's correction into 1e-12 g of aluminium trace (−1.4e20 erg/g) and
-the run blew up two steps later (docs/flyer_plate.md, "Second solver bug").
+mass after the sweep is taken from the ghost cells' halo copy of the boundary cell. On an
+outflow side (a zero-gradient copy) the ghost cell's own PLIC reconstruction has no gradient
+across the side, so its interface normal, and with it the share of each material in the swept
+slab, can differ completely from the boundary cell's.
 
 Here, after the sweep's material fluxes, every ghost column (row) of an outflow side takes the
 fluxes of the boundary column (row) it copies, per unit of volume flux: material m moves

@@ -17,11 +17,9 @@ is fluxed in proportion to its fraction (SLIC-like uniform mixing); so are pure 
 
 Every rule here is continuous in the fractions: a gradient |∇f|₁ below `GRAD_FULL`
 (round-off, or a trace in the neighbours) blends the PLIC share with the uniform one in
-proportion to |∇f|₁ / `GRAD_FULL` — the blend weight is stored as |a| + |b| ≤ 1 — instead of
-switching from "no normal" to a full-strength normal of arbitrary direction at |∇f| = 0; the
-snap of a nearly grid-aligned normal is a dead zone (|a| ≤ `NORMAL_EPS` → 0, shifted above it)
-instead of a jump by `NORMAL_EPS`; and the slab area is computed in factored form, without the
-cancellation α² − (α − a)² that made it noisy for a small normal component.
+proportion to |∇f|₁ / `GRAD_FULL` — the blend weight is stored as |a| + |b| ≤ 1; the snap of a
+nearly grid-aligned normal is a dead zone (|a| ≤ `NORMAL_EPS` → 0, shifted above it); and the
+slab area is computed in factored form.
 """
 
 import math

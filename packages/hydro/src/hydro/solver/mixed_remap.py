@@ -13,8 +13,7 @@ van Leer face values are used (`remap._face_fluxes`), so pure regions keep secon
 mixed cells the donor values keep each material's density and energy bounded. Between the
 two the slope is weighted by `purity_weight` (1 where the stencil's least fraction of m is
 ≥ 1 − `PURE_BLEND`, 0 below 1 − 2 `PURE_BLEND`), the same in the pure pass and the PLIC
-path, so a trace crossing the classification's 1e-12 changes the face value by round-off
-instead of by the whole slope term (docs/solver.md "Continuity"). `slope` (0 for
+path (docs/solver.md "Continuity"). `slope` (0 for
 `[solver] remap_order = 1`, `remap` module doc) turns the pure-run slopes off too.
 
 Mass and energy fluxes are face-based, so each material's mass is conserved to round-off.
@@ -242,10 +241,8 @@ def _conserved(f, r, e, pre_vol, vf, mf, ef, dk, dj, wv, wm, we, nr, nz):
 
     What stays of the cell's own material is written as ρ (V_m − V_out) and E ρ (V_m − V_out)
     plus the outgoing fluxes' departure from the cell's own ρ and E (zero for donor-cell faces),
-    not as m − m_out: when a material nearly empties its cell the difference m − m_out loses
-    all its digits, and the residue's density (m − m_out)/(V_m − V_out) was round-off — a
-    1.5e-11 steel residue at the flyer's rear surface got a noise pressure that pushed its
-    nearly massless node. Algebraically the same sums, conserved as before."""
+    not as m − m_out, which loses all its digits when a material nearly empties its cell.
+    Algebraically the same sums."""
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):

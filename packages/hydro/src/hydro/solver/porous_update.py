@@ -10,38 +10,26 @@ distension. Two kernels, both only in the interior cells that hold the material 
   Lagrangian state, which the remap then carries with its material). A start state at α0 in
   tension (P^n < 0) lies on the flat part α = α0, P ≤ 0, of the elastic branch through
   (0, α0) — that branch would give α > α0 there, which the bound clips — so it is integrated
-  from (0, α0): integrated from (P^n, α0) instead, α fell below α0 while P was still negative,
-  every tension–compression cycle ratcheted α down and the P–V loop it made fed energy in
-  (round-off tension ahead of a precursor grew into spall). Such a state that is still in
+  from (0, α0). Such a state that is still in
   tension (P̄(α0ρ, E) ≤ 0) stays at α0 with P = P̄(α0ρ, E)/α0 exactly — no iteration — as does
   a fully compacted one (α = 1: P = P̄(ρ, E)), which keeps unshocked and crushed cells cheap;
 * `porous_eos_present` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
   remapped state (the check at the end of a step, the read-out).
 
-The flat-part rule is continuous in α^n: it applied to α^n ≥ α0 only, while a
-state one bit below α0 in tension (the remap's α-mass / mass rounds either way) integrated
-from its own (P^n, α^n), and the two starts differ by the elastic α change over |P^n| —
-~1e-7 in α, ~1e5 dyne/cm² in P at P^n ≈ −1e5 — so the precursor foot, where the sample
-passes through P ≈ 0, chose one or the other on the last bit. Now the start slides linearly
-from (0, α0) to (P^n, α^n) as α0 − α^n goes from 0 to that α change, |dα/dP|(α0) |P^n|: on
-the scale of the jump itself, so the round-off of α^n (1e-16) moves the start pressure by
-1e-16 / |dα/dP| ≈ 6e-5 dyne/cm², the round-off of P. (A fixed band of 1e-14…1e-12 in α,
-tried first, turned that round-off into ~1 dyne/cm² at P^n = −5e3: 1e-16 × |P^n| / 1e-12.)
+The flat-part rule is continuous in α^n: the start slides linearly from (0, α0) to (P^n, α^n) as
+α0 − α^n goes from 0 to the elastic α change over |P^n|, |dα/dP|(α0) |P^n|: on the scale of that
+change itself, so the round-off of α^n (1e-16) moves the start pressure by 1e-16 / |dα/dP| ≈
+6e-5 dyne/cm², the round-off of P.
 
 Both give the porous sound speed c² = h(α)² c̄²(αρ, E), so the time step and the artificial
-viscosity (which take the cell's largest material sound speed) see it — except in tension at
-α = α0 (`_state`): there α cannot grow (1 ≤ α ≤ α0), so the material answers with its
-solid's stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce times the elastic-branch
-speed. With ce = 1.5e5 cm/s the time step of ce made the unshocked porous aluminium ahead of a
-precursor unstable (round-off tension grew ×1.26 per step into spall); the reference state
-itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The switch is a
-blend, not a sign test: c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ `SOLID_FLAT` Pe
+viscosity (which take the cell's largest material sound speed) see it — except in tension at α =
+α0 (`_state`): there α cannot grow (1 ≤ α ≤ α0), so the material answers with its solid's
+stiffness, c² = ∂P/∂ρ|_s at fixed α = c̄²(αρ, E), up to cs/ce times the elastic-branch speed;
+the reference state itself (P = 0, α0) is the kink between the two and takes the larger, c̄. The
+switch is a blend, not a sign test: c² = c̄² (h² + (1 − h²) s), s = 1 for P ≤ `SOLID_FLAT` Pe
 (1e-4 Pe: the round-off pressures of a resting sample lie well inside this flat part, so their
-noise does not reach c) falling linearly to 0 at P = `SOLID_BLEND` Pe (1e-3 Pe); with the sign
-test the round-off pressure (±1e-4 dyne/cm²) of the unshocked sample
-chose between ce and cs (2.4× apart) cell by cell, and through the time step and the
-viscosity a 1e-15 change of a parameter moved the whole field. Where the material is absent,
-α is set to α0 (with the reference density ρ_p that gives P = 0).
+noise does not reach c) falling linearly to 0 at P = `SOLID_BLEND` Pe (1e-3 Pe). Where the
+material is absent, α is set to α0 (with the reference density ρ_p that gives P = 0).
 """
 
 import math

@@ -11,10 +11,7 @@ round-off of a cell whose material has just emptied.
 
 A material whose mass after the sweep is a round-off residue — below `FRAC_DROP` of the mass
 the cell would hold full of it, the residue that `mixed_remap.material_update` merges away —
-gets zero stress. Dividing by such a mass was the flyer plate's blow-up (docs/solver.md,
-"Round-off mass in the stress remap"): a subnormal steel mass (1e-320 g) fluxed into an
-aluminium cell by a round-off velocity gave 1/m = inf, a stress 0·inf = NaN in a cell without
-steel, and through f·s = 0·NaN in the cell deviator NaN node forces.
+gets zero stress.
 """
 
 from numba import njit

@@ -19,14 +19,7 @@ without it the material gets its default (`tension_limit`). Default limits
   (1% of K0: −1.6e10 for the paper's 4130 steel, −7.5e9 for 2024 aluminium, the order of
   their measured spall strengths, 1–4 GPa and 1–1.5 GPa);
 * a porous (P–α) material: P_min = −`POROUS_TENSION_FRACTION` Pe (−5.4e5 for the paper's
-  aluminium): a pressed porous aggregate holds almost no tension. There is a numerical reason
-  too: in tension at α = α0 the P–α material is as stiff as its solid (α cannot grow, so
-  c = c̄ ≈ cs) while in compression it has the much lower ce, so an expansion from P = 0 steepens
-  into an expansion shock, which the artificial viscosity (compression only) does not damp.
-  Measured on the porous piston (ce = 1.5e5, 400 cells, 2,160 steps): with P_min = −Pe the
-  round-off tension ahead of the precursor grew to ±5e8 dyne/cm², 65% of the precursor's
-  amplitude; with this limit the precursor state is within 0.1% of the exact one and the void
-  it opens stays below 1e-14 of a cell;
+  aluminium): a pressed porous aggregate holds almost no tension;
 * the gases: no cutoff (an ideal gas has P ≥ 0; a stiffened gas keeps its −p_inf floor).
 
 Only the multi-material path applies it (it needs a void phase to open into); a scene of one
@@ -51,8 +44,7 @@ SOLID_TENSION_FRACTION = 0.01
 POROUS_TENSION_FRACTION = 1.0e-3
 _ITER = 80
 #: Bracket width at which `cut_density` stops: round-off, so that where the iteration stops
-#: cannot change the answer above round-off (1e-13 before, a jump of up to 1e-13 in
-#: ρ* between neighbouring inputs); Newton's own fixed point ends it sooner.
+#: cannot change the answer above round-off; Newton's own fixed point ends it sooner.
 _REL_TOL = 4.0e-16
 
 

@@ -5,9 +5,7 @@ A Lagrange-remap step has two stability limits, taken separately as in CloverLea
 moves with the material, so only sound (stiffened by the viscosity, c_q² = c² + 2q/ρ) must not
 cross a cell in a step, whatever the flow speed; the remap must not sweep more than a cell, so
 |u| Δt < Δ. The time step is the CFL number times the shorter of Δ/c_q and Δ/|u| in each
-direction. (Their sum c_q + |u| asks both at once and is up to twice as restrictive: in the
-flyer plate, shocked aluminium with c ≈ 8.5e5 cm/s moves at 3.7e5 cm/s; 1,665 steps at
-64 × 488 became 1,407.)
+direction.
 
 The kernel writes each interior cell's time into a work array; the driver takes its minimum
 (and, if the step collapses, the cell that set it) with NumPy. Split this way the loop

@@ -1,17 +1,13 @@
 """Outflow sides of a multi-material run let material out but only void in.
 
-An `outflow` side copies its boundary cell into the ghost cells (zero gradient), so a face
-whose flow turns inward draws in the boundary cell's material as if more of it lay beyond the
-grid. For a body whose surface reaches the side that is unphysical: the flyer plate's case wall
-(r = 1.6, an outflow side) swings back inward after the impact and the copied ghosts fed steel
-into the grid (its mass grew by 44% by 12 µs at 64 × 488). Here, in every remap sweep, the ghost
-cells beyond each outflow face whose volume flux points into the grid are made all void (after
-the material halo, before the classification and the PLIC reconstruction), so that face moves
-void in — the body's surface leaves the side — and mass, energy and momentum come in nowhere.
-Faces with outward flow keep the zero-gradient ghosts, so outflow is unchanged. A `free` side
-(vacuum beyond it) has void ghosts at every face, in every sweep: a sign test of the flux
-there switched the boundary cell's PLIC normal (Youngs' stencil reads the ghosts) with the
-round-off motion of the case wall's outer face. The
+An `outflow` side copies its boundary cell into the ghost cells (zero gradient), so a face whose
+flow turns inward draws in the boundary cell's material as if more of it lay beyond the grid,
+which is unphysical for a body whose surface reaches the side. Here, in every remap sweep, the
+ghost cells beyond each outflow face whose volume flux points into the grid are made all void
+(after the material halo, before the classification and the PLIC reconstruction), so that face
+moves void in — the body's surface leaves the side — and mass, energy and momentum come in
+nowhere. Faces with outward flow keep the zero-gradient ghosts, so outflow is unchanged. A
+`free` side (vacuum beyond it) has void ghosts at every face, in every sweep. The
 single-material path (`driver.Simulation`, no void phase) keeps the plain zero-gradient side.
 """
 
