@@ -1,18 +1,16 @@
 """DeBar's kinetic-energy correction that keeps the specific internal energy from going negative.
 
 The conservative momentum remap loses kinetic energy; `momentum.advect_velocity_*` records the
-loss at every node (erg) and it is returned to the cells as heat (DeBar 1974, UCID-17366;
-Benson 1992, Comput. Methods Appl. Mech. Eng. 99, 235). Summed over the grid the loss is
-positive, but with limited (second-order) face velocities a single node can gain kinetic energy.
-Given as a quarter to each of its cells, such a negative share made cold gas ahead of a shock
-negative (cylindrical Noh: E ≈ −1e-5 u0² at the shock foot). Here a node's positive loss is
-shared equally among its four cells (DeBar's plain quarter shares), and a negative
-one among the same cells in proportion to their internal energy m E, so it is taken from the
-hot side of a shock and not from the cold gas ahead of it. A node gives its interior cells the
-same total as before (all of it inside, half on a side, a quarter at a corner, as the grid's
-kinetic energy counts that node), so total energy is conserved as before. A node whose interior
-cells hold no internal energy keeps a negative loss undeposited: there is nothing to take it
-from (a round-off amount in a cold uniform flow).
+loss at every node (erg) and it is returned to the cells as heat (DeBar 1974, UCID-17366; Benson
+1992, Comput. Methods Appl. Mech. Eng. 99, 235). Summed over the grid the loss is positive, but
+with limited (second-order) face velocities a single node can gain kinetic energy. Here a node's
+positive loss is shared equally among its four cells (DeBar's plain quarter shares), and a
+negative one among the same cells in proportion to their internal energy m E, so it is taken
+from the hot side of a shock and not from the cold gas ahead of it. A node gives its interior
+cells the same total as the plain correction (all of it inside, half on a side, a quarter at a
+corner, as the grid's kinetic energy counts that node), so total energy is conserved. A node
+whose interior cells hold no internal energy keeps a negative loss undeposited: there is nothing
+to take it from (a round-off amount in a cold uniform flow).
 """
 
 import numpy as np

@@ -3,9 +3,7 @@
 Adding q = q_r + q_z to the pressure as a scalar (CloverLeaf's PdV and accelerate) makes it
 also work on the hoop compression u_r/r of a converging cylindrical flow, which is smooth and
 needs no dissipation: at a converging shock that is a spurious heating of relative size
-O(Δr/r), and the extra entropy made cylindrical shocks run ahead (Noh at 100 cells: plateau
-14.4 instead of 16, shock 1.5 cells ahead; the line blast ahead by two cells at every
-resolution, where the planar blast is not). Here each part is a stress along its own direction,
+O(Δr/r). Here each part is a stress along its own direction,
 as in the edge viscosity of Caramana, Shashkov & Whalen (1998, J. Comput. Phys. 144, 70):
 
 * q_r works on the cell's r-strain alone, Δt A_c (ū_right − ū_left), with A_c = V/Δr the area
