@@ -84,11 +84,13 @@ def boundary_advection_z(mass_flux_z, energy_flux_z, vel_r, vel_z, nr, nz, out):
 @njit(cache=True, error_model="numpy")
 def boundary_forces_directional(dt, pressure, visc_r, visc_z, vol_flux_r, vol_flux_z, volume,
                                 area_r, area_z, dr, free, nr, nz, out):
-    """As `boundary_forces`, for the uniaxial q_r, q_z of `lagrange_directional`.
+    """Add the work (erg) and impulse (g cm/s) of the boundary cells' P, q_r, q_z on the sides.
 
-    On the r-sides the boundary cell's q_r acts through the area at its centre, A_c = V/Δr
-    (its work is q_r A_c ū Δt with ū Δt = swept volume / face area); on the z-sides q_z acts
-    through the z-face area like the pressure. P works through the side faces as before.
+    The corrector's P^{n+½} of a boundary cell acts on its face in the side: work in = P × the
+    volume the face sweeps inward, impulse in = P A Δt along the inward normal (on walls the
+    first vanishes and the second is the wall's push). On the r-sides the cell's q_r acts
+    through the area at its centre, A_c = V/Δr (its work is q_r A_c ū Δt with ū Δt = swept
+    volume / face area); on the z-sides q_z acts through the z-face area like the pressure.
     A side face acts with the share of its two nodes that are not free-surface nodes
     (`free` = 1 there, `free_surface`): vacuum beyond a free node does no work.
     """
