@@ -33,7 +33,7 @@ report:
     reference than the 16 × 122 row of the accuracy-against-cost table (L1 0.017 g/cm³ at the
     high speed, 0.013 at the low; BENCHMARKS.md "Flyer plate: accuracy against cost")
   continuity: >-
-    the simulator's continuity floor (issue 18) was measured at 16 × 122, not at this grid:
+    the simulator's continuity floor was measured at 16 × 122, not at this grid:
     there a 1e-9 relative change of any aluminium parameter moves the density at 12 µs by at
     most 7e-8 g/cm³ RMS, far below every error in this report
   domain: >-

@@ -24,7 +24,7 @@ report:
     64 × 488: L1 0.0047 g/cm³ (high speed) and 0.0042 (low) from the 128 × 976 reference at
     12 µs (BENCHMARKS.md "Flyer plate: accuracy against cost")
   continuity: >-
-    simulator continuity at 64 × 488 (issue 18, gamma0 and ps at three speeds): a 1e-9
+    simulator continuity at 64 × 488 (gamma0 and ps at three speeds): a 1e-9
     relative change moves the aluminium density by at most 7e-10 g/cm³ RMS at 4 µs, but at 8 µs
     by 3e-6–7e-6 (low, medium) and 2e-2–5e-2 (high), at 12 µs by 1e-4–2e-3: a noise floor of
     that size sits in these data (packages/hydro/docs/solver.md "Continuity")

@@ -37,7 +37,7 @@ report:
     speed) and 0.013 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Flyer plate:
     accuracy against cost")
   continuity: >-
-    simulator continuity floor at this grid (issue 18): a 1e-9 relative change of any of the
+    simulator continuity floor at this grid: a 1e-9 relative change of any of the
     nine aluminium parameters moves the aluminium density by at most 7e-8 g/cm³ RMS (2e-6 in a
     cell) at 12 µs; the response is linear at 4 and 8 µs at every speed and at 12 µs at the
     high speed (packages/hydro/docs/solver.md "Continuity")
