@@ -193,34 +193,29 @@ class Simulation:
                       s.post_vol)
         bnd.halo_cells(s.density1, nr, nz, bc)
         bnd.halo_cells(s.energy1, nr, nz, bc)
-        if along_r:
-            cell_fluxes_r(s.vol_flux_r, s.density1, s.energy1, s.pre_vol, s.mass_flux_r,
-                          s.energy_flux_r, nr, self.slope)
-            diag.boundary_advection_r(s.mass_flux_r, s.energy_flux_r, s.vel_r1, s.vel_z1, nr,
-                                      nz, self.stats.boundary)
-            cell_update_r(s.density1, s.energy1, s.pre_vol, s.post_vol, s.mass_flux_r,
-                          s.energy_flux_r, nr, nz)
-            bnd.halo_cells(s.density1, nr, nz, bc)
-            bnd.halo_faces_r(s.mass_flux_r, nr, bc)
-            node_masses_r(s.mass_flux_r, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
-                          s.node_mass_post, nr, nz)
-            for vel in (s.vel_r1, s.vel_z1):
-                advect_velocity_r(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
+        if along_r:  # the direction's arrays and kernels, chosen once
+            vol_flux, mass_flux, energy_flux, n_along = (s.vol_flux_r, s.mass_flux_r,
+                                                         s.energy_flux_r, nr)
+            fluxes, advected, update, halo_faces, node_masses, advect = (
+                cell_fluxes_r, diag.boundary_advection_r, cell_update_r, bnd.halo_faces_r,
+                node_masses_r, advect_velocity_r)
         else:
-            cell_fluxes_z(s.vol_flux_z, s.density1, s.energy1, s.pre_vol, s.mass_flux_z,
-                          s.energy_flux_z, nz, self.slope)
-            diag.boundary_advection_z(s.mass_flux_z, s.energy_flux_z, s.vel_r1, s.vel_z1, nr,
-                                      nz, self.stats.boundary)
-            cell_update_z(s.density1, s.energy1, s.pre_vol, s.post_vol, s.mass_flux_z,
-                          s.energy_flux_z, nr, nz)
-            bnd.halo_cells(s.density1, nr, nz, bc)
-            bnd.halo_faces_z(s.mass_flux_z, nz, bc)
-            node_masses_z(s.mass_flux_z, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
-                          s.node_mass_post, nr, nz)
-            for vel in (s.vel_r1, s.vel_z1):
-                advect_velocity_z(vel, s.node_flux, s.node_mass_pre, s.node_mass_post,
-                                  s.mom_flux, s.ke_flux, s.ke_lost, nr, nz, self.slope)
+            vol_flux, mass_flux, energy_flux, n_along = (s.vol_flux_z, s.mass_flux_z,
+                                                         s.energy_flux_z, nz)
+            fluxes, advected, update, halo_faces, node_masses, advect = (
+                cell_fluxes_z, diag.boundary_advection_z, cell_update_z, bnd.halo_faces_z,
+                node_masses_z, advect_velocity_z)
+        fluxes(vol_flux, s.density1, s.energy1, s.pre_vol, mass_flux, energy_flux, n_along,
+               self.slope)
+        advected(mass_flux, energy_flux, s.vel_r1, s.vel_z1, nr, nz, self.stats.boundary)
+        update(s.density1, s.energy1, s.pre_vol, s.post_vol, mass_flux, energy_flux, nr, nz)
+        bnd.halo_cells(s.density1, nr, nz, bc)
+        halo_faces(mass_flux, n_along, bc)
+        node_masses(mass_flux, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
+                    s.node_mass_post, nr, nz)
+        for vel in (s.vel_r1, s.vel_z1):
+            advect(vel, s.node_flux, s.node_mass_pre, s.node_mass_post, s.mom_flux, s.ke_flux,
+                   s.ke_lost, nr, nz, self.slope)
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_nonnegative(s.ke_lost, s.density1, s.post_vol, s.energy1, nr,
                                                nz)
