@@ -209,6 +209,18 @@ class Simulation:
                self.slope)
         advected(mass_flux, energy_flux, s.vel_r1, s.vel_z1, nr, nz, self.stats.boundary)
         update(s.density1, s.energy1, s.pre_vol, s.post_vol, mass_flux, energy_flux, nr, nz)
+        self._remap_velocities(mass_flux, n_along, halo_faces, node_masses, advect)
+        if self.kinetic_energy_fix:
+            deposit_kinetic_energy_nonnegative(s.ke_lost, s.density1, s.post_vol, s.energy1, nr,
+                                               nz)
+        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
+        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
+
+    def _remap_velocities(self, mass_flux, n_along, halo_faces, node_masses, advect) -> None:
+        """Node velocities after a sweep (both variants): the density halo, the dual-face
+        mass fluxes and node masses (`momentum.node_masses_*`), then each component advected
+        (`momentum.advect_velocity_*`) with the kernels of the sweep's direction."""
+        s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
         bnd.halo_cells(s.density1, nr, nz, bc)
         halo_faces(mass_flux, n_along, bc)
         node_masses(mass_flux, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
@@ -216,11 +228,6 @@ class Simulation:
         for vel in (s.vel_r1, s.vel_z1):
             advect(vel, s.node_flux, s.node_mass_pre, s.node_mass_post, s.mom_flux, s.ke_flux,
                    s.ke_lost, nr, nz, self.slope)
-        if self.kinetic_energy_fix:
-            deposit_kinetic_energy_nonnegative(s.ke_lost, s.density1, s.post_vol, s.energy1, nr,
-                                               nz)
-        bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
-        bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
 
     def _swap_time_levels(self) -> None:
         s = self.state

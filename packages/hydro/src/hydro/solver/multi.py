@@ -279,13 +279,7 @@ class MultiMaterialSimulation(Simulation):
                         s.energy1, nr, nz)
         if self.porosity is not None:
             self.porosity.after_sweep(ms, m)
-        bnd.halo_cells(s.density1, nr, nz, bc)
-        halo_faces(mass_flux, n_along, bc)
-        node_masses(mass_flux, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
-                    s.node_mass_post, nr, nz)
-        for vel in (s.vel_r1, s.vel_z1):
-            advect(vel, s.node_flux, s.node_mass_pre, s.node_mass_post, s.mom_flux, s.ke_flux,
-                   s.ke_lost, nr, nz, self.slope)
+        self._remap_velocities(mass_flux, n_along, halo_faces, node_masses, advect)
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_mixed(s.ke_lost, s.density1, s.post_vol, ms.frac1, ms.ener1,
                                          n, s.ke_flux, s.energy1, nr, nz)
