@@ -37,21 +37,21 @@ COLUMN_TIMES = [0.3e-6, 2e-6, 4e-6, 8e-6, 12e-6]
 def test_the_flyer_plate_column_responds_linearly_to_gamma0(velocity):
     """The issue's 1-D column (1 × 122 planar, no wall, strength, porosity or cutoff): the void
     gap closing at impact no longer flips a decision (it moved two cells by 2.8e-3 for a
-    1e-15 change of gamma0). High speed to 12 µs; low and medium to 4 µs (later: open)."""
+    1e-15 change of gamma0). High and low speed to 12 µs; medium to 4 µs (its ratio is ~100
+    from 8 µs: open)."""
     scene = scene_from_document(planar_column(velocity=velocity))
-    times = COLUMN_TIMES if velocity == "high" else COLUMN_TIMES[:3]
+    times = COLUMN_TIMES[:3] if velocity == "medium" else COLUMN_TIMES
     result = sensitivity(scene, "gamma0", rel_steps=(1e-9, 1e-6), times=times)
     _assert_continuous(result, f"column {velocity}")
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="open: at low and medium speed the column's response "
-                          "stops being linear after ~8 µs (ratio 6-30)", strict=False)
-@pytest.mark.parametrize("velocity", ["low", "medium"])
-def test_the_flyer_plate_column_is_continuous_to_12_us(velocity):
-    scene = scene_from_document(planar_column(velocity=velocity))
+@pytest.mark.xfail(reason="open: at the medium speed the column's ratio is ~100 from 8 µs "
+                          "(round-off growing at the flyer's rear free surface)", strict=False)
+def test_the_flyer_plate_column_is_continuous_to_12_us_at_the_medium_speed():
+    scene = scene_from_document(planar_column(velocity="medium"))
     result = sensitivity(scene, "gamma0", rel_steps=(1e-9, 1e-6), times=COLUMN_TIMES)
-    _assert_continuous(result, f"column {velocity}")
+    _assert_continuous(result, "column medium")
 
 
 def test_the_flyer_plate_16x122_is_continuous_at_4_and_8_us():
@@ -76,15 +76,18 @@ def test_the_flyer_plate_16x122_at_the_high_speed_is_continuous_to_12_us(paramet
     _assert_continuous(result, f"flyer high {parameter}")
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(reason="open: at low and medium speed the response at 12 µs is "
-                          "within the RMS and cell bounds but not linear (ratio 4-60): round-off "
-                          "growing in the porous sample next to the case wall; see "
-                          "docs/solver.md 'Continuity'", strict=False)
-@pytest.mark.parametrize("velocity", ["low", "medium"])
-@pytest.mark.parametrize("parameter", ["gamma0", "ps"])
+_LOW_GAMMA0 = pytest.param(
+    "low", "gamma0", marks=pytest.mark.xfail(
+        reason="open: the porous sample opens at its tension limit next to the case wall "
+               "(spall, r = 1.4-1.5 cm) from ~8 µs and which cell opens first is round-off: "
+               "RMS 2.5e-10 g/cm³, ratio ~55; docs/solver.md 'Continuity'", strict=False))
+
+
+@pytest.mark.parametrize(("velocity", "parameter"),
+                         [("medium", "gamma0"), ("medium", "ps"), ("low", "ps"), _LOW_GAMMA0])
 def test_the_flyer_plate_16x122_is_continuous_at_every_output(velocity, parameter):
-    """The acceptance check: 4, 8 and 12 µs."""
+    """The acceptance check at 4, 8 and 12 µs for the low and medium speeds (before the
+    viscosity limiter's ratio floor: ratio 0.7-92 at 12 µs in 16 of the 18 cases)."""
     scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": 16, "grid.nz": 122,
                                        "time.outputs": [4e-6, 8e-6, 12e-6]})
     result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6))
@@ -218,3 +221,26 @@ def test_a_nearly_pure_stencil_blends_the_van_leer_face_value_in():
     assert mass(1.0 - 1.5 * blend) == pytest.approx(0.5 * (full + donor), rel=1e-9)
     assert mass(1.0 - 2.0 * blend) == pytest.approx(donor, rel=1e-12)
     assert mixed_remap.purity_weight(0.5, 1.0, 1.0) == 0.0
+
+
+def test_the_viscosity_limiter_ignores_jumps_at_round_off_and_keeps_resolved_ones():
+    """Christensen's ψ from r = Δu_nb Δu/(Δu² + δ²), δ = 1e-10 c: jumps far below δ (the
+    background's round-off) give ψ = 0 whatever their signs, so q is its full, vanishing
+    value and a last-bit change of a neighbour moves it by nothing; resolved jumps give the
+    plain ratio's ψ to (δ/Δu)² (smooth: ψ = 1, q ≈ 0; a shock: ψ = 0)."""
+    from hydro.solver.layout import Q_LINEAR, Q_QUADRATIC
+    from hydro.solver.viscosity import Q_RATIO_FLOOR, _limited_q
+
+    rho, c = 2.7, 5.0e5
+    du = -1.0e-11
+    full = rho * (Q_QUADRATIC * du * du + Q_LINEAR * c * abs(du))
+    for du_minus, du_plus in [(-1e-11, -1e-11), (2e-11, -3e-11), (-5e-12, 7e-12)]:
+        q = _limited_q(du, du_minus, du_plus, rho, c, Q_QUADRATIC, Q_LINEAR)
+        assert q == pytest.approx(full, rel=1e-9)
+    # resolved: a smooth compression (equal jumps) has no q, an isolated jump the full one
+    shock = rho * (Q_QUADRATIC * 100.0 + Q_LINEAR * c * 10.0)
+    smooth = _limited_q(-10.0, -10.0, -10.0, rho, c, Q_QUADRATIC, Q_LINEAR)
+    assert 0.0 <= smooth <= 2.0 * (Q_RATIO_FLOOR * c / 10.0) ** 2 * shock  # 1 − ψ = (δ/Δu)²
+    assert _limited_q(-10.0, 0.0, 0.0, rho, c, Q_QUADRATIC, Q_LINEAR) == pytest.approx(shock)
+    # void (c = 0) with a vanishing jump stays finite
+    assert np.isfinite(_limited_q(-1e-170, 1e-170, -1e-170, 0.0, 0.0, Q_QUADRATIC, Q_LINEAR))

@@ -152,10 +152,9 @@ def test_the_porosity_model_responds_linearly_in_the_step():
                 "materials.aluminum.porosity.ps", material="aluminum")
 
 
-@pytest.mark.xfail(strict=True, reason="open: the elastic-plastic piston's response to a 1e-9 "
-                   "change is not linear from ~1 us (yield_strength ratio 1.6 at 1 us, 2.0 at "
-                   "2 us; also with a reflecting top, 8.6 / 5.2); docs/solver.md 'Continuity'")
 def test_the_strength_model_responds_linearly_in_the_step():
+    """The elastic-plastic piston to 2 µs (ratio 1.6 at 1 µs before the viscosity limiter's
+    ratios had a floor: the precursor's foot amplified round-off)."""
     scene = load_scene("elastic_plastic_piston")
     material = scene.material_names[0]
     _continuity(scene, f"materials.{material}.strength.yield_strength", material=material)

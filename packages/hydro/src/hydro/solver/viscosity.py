@@ -7,15 +7,30 @@ normal velocity between the cell's two node pairs. Where Δu_d < 0 (compression)
 
 r^± = Δu_d(neighbour ∓/±)/Δu_d(cell) (Christensen 1990; Caramana, Shashkov & Whalen 1998,
 J. Comput. Phys. 144, 70). ψ → 1 where the velocity is smooth, so q is negligible away from
-shocks and the smooth-flow accuracy stays second order; ψ = 0 across a shock. Coefficients:
-`layout.Q_QUADRATIC`, `layout.Q_LINEAR`. `viscosity` gives q = q_r + q_z (dyne/cm²), used as a
-scalar pressure by `lagrange`; `directional_viscosity` also keeps q_r and q_z apart, for the
-uniaxial stresses of `lagrange_directional`.
+shocks and the smooth-flow accuracy stays second order; ψ = 0 across a shock.
+
+The ratios are formed as r = Δu_nb Δu / (Δu² + δ²) with δ = `Q_RATIO_FLOOR` c (cm/s): the
+ratio of two jumps that are round-off (a quiet region, the far foot of a wave) is not O(1)
+noise but → 0, so ψ → 0 and q → the full, vanishing ρ (C_Q Δu² + C_L c |Δu|) there. Without
+the floor the limiter is scale-invariant: in an elastic precursor's foot, where the jumps fall
+to round-off, ψ picked 0 or 1 from the last bits cell by cell and the foot amplified round-off
+by ~1.3 per step (docs/solver.md "Continuity"). Where |Δu| ≫ δ (1e-10 of the sound speed,
+~1e-4 cm/s in a metal) the ratio is the unregularised one to (δ/Δu)² (≤ 1e-12 for a jump of
+1e-4 c). Coefficients: `layout.Q_QUADRATIC`, `layout.Q_LINEAR`. `viscosity` gives q = q_r +
+q_z (dyne/cm²), used as a scalar pressure by `lagrange`; `directional_viscosity` also keeps q_r
+and q_z apart, for the uniaxial stresses of `lagrange_directional`.
 """
 
 from numba import njit
 
 from hydro.solver.layout import NG
+
+#: δ / c of the limiter's ratios (module doc): far above the round-off of a jump (1e-16 of the
+#: largest velocity, i.e. ≤ 1e-10 of c for flows below 1e6 c), far below any resolved jump.
+Q_RATIO_FLOOR = 1.0e-10
+#: Added to δ (cm/s) so that δ² stays a normal number where c = 0 (void): a jump of 1e-170
+#: cm/s squared underflows, and r would be inf or NaN.
+_VELOCITY_TINY = 1.0e-100
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -32,7 +47,9 @@ def _jump_z(w, k, j):
 def _limited_q(du, du_minus, du_plus, rho, c, c_quad, c_lin):
     if du >= 0.0:
         return 0.0
-    rm, rp = du_minus / du, du_plus / du
+    floor = Q_RATIO_FLOOR * c + _VELOCITY_TINY  # a void cell has c = 0
+    inv = du / (du * du + floor * floor)
+    rm, rp = du_minus * inv, du_plus * inv
     psi = min(0.5 * (rm + rp), 2.0 * rm, 2.0 * rp, 1.0)
     psi = max(psi, 0.0)
     return (1.0 - psi) * rho * (c_quad * du * du - c_lin * c * du)
