@@ -35,7 +35,7 @@ report:
   continuity: >-
     the simulator's continuity floor was measured at 16 × 122, not at this grid:
     there a 1e-9 relative change of any aluminium parameter moves the density at 12 µs by at
-    most 7e-8 g/cm³ RMS, far below every error in this report
+    most 1.4e-7 g/cm³ RMS at 4-12 µs, far below every error in this report
   domain: >-
     the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
     widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³

@@ -38,9 +38,11 @@ report:
     accuracy against cost")
   continuity: >-
     simulator continuity floor at this grid: a 1e-9 relative change of any of the
-    nine aluminium parameters moves the aluminium density by at most 7e-8 g/cm³ RMS (2e-6 in a
-    cell) at 12 µs; the response is linear at 4 and 8 µs at every speed and at 12 µs at the
-    high speed (packages/hydro/docs/solver.md "Continuity")
+    nine aluminium parameters moves the aluminium density by at most 1.4e-7 g/cm³ RMS (3.1e-6
+    in a cell) at 4, 8 and 12 µs, at every speed; the response is linear (1e-6 / 1e-9 ratio
+    100-10,000) in 27 of 27 cases at 4 and 8 µs and 25 of 27 at 12 µs (low speed, s and
+    gamma0: the porous sample's spall at its tension limit next to the case wall)
+    (packages/hydro/docs/solver.md "Continuity")
   domain: >-
     the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
     widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³
