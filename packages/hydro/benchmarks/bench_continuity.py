@@ -2,8 +2,9 @@
 
 Run as `python packages/hydro/benchmarks/bench_continuity.py [NR]`; prints one markdown
 section. For the flyer plate at NR × (NR · 122/16) (default 16 × 122) at each of the three
-speeds, and for the 1-D column of the issue (`flyer_plate.planar_column`, 1 × 122, high
-speed), `hydro.sensitivity` multiplies one aluminium parameter by 1 + 1e-9 and 1 + 1e-6 and
+speeds, and for the 1-D column of the issue (`flyer_plate.planar_column`, 1 × 122, each
+speed) and the elastic-plastic piston (von Mises strength, `yield_strength`),
+`hydro.sensitivity` multiplies one aluminium parameter by 1 + 1e-9 and 1 + 1e-6 and
 reports, at the output times, the RMS and largest change of the aluminium partial density
 and the ratio of the two responses (≈ 1000 for a continuous, piecewise-smooth map). The
 issue's bar: at 1e-9, RMS ≤ 1e-6 g/cm³ and max ≤ 1e-4 g/cm³; ratio in [100, 10000].
@@ -39,9 +40,13 @@ def main() -> None:
     nz = round(nr * 122 / 16)
     start = time.perf_counter()
     rows = []
-    column = scene_from_document(planar_column(velocity="high"))
-    rows += _rows("column 1 × 122, high", sensitivity(column, "gamma0", STEPS,
-                                                      times=(0.3e-6, 2e-6, *TIMES)))
+    for velocity in ("low", "medium", "high"):
+        column = scene_from_document(planar_column(velocity=velocity))
+        rows += _rows(f"column 1 × 122, {velocity}",
+                      sensitivity(column, "gamma0", STEPS, times=(0.3e-6, 2e-6, *TIMES)))
+    piston = load_scene("elastic_plastic_piston")
+    rows += _rows("elastic-plastic piston 1 × 400", sensitivity(
+        piston, "materials.aluminum.strength.yield_strength", STEPS, material="aluminum"))
     for velocity in ("low", "medium", "high"):
         scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": nr, "grid.nz": nz})
         for parameter in PARAMETERS:
