@@ -149,3 +149,16 @@ def test_noise_covariance_matches_the_package_draws():
     i, j = np.arange(s.size - 1), np.arange(1, s.size)
     sd = np.sqrt((var[i] * var[j] + cov[i, j] ** 2) / n)
     assert np.all(np.abs(sample[i, j] - cov[i, j]) < 5 * sd)
+
+
+def test_banded_cholesky_solves_the_noise_covariance():
+    # the banded factor solves the same system as a dense solve: residual at round-off level
+    # (cond(Σ) is bounded by the kernels' transfer functions; 1e-8 leaves 1e6 × ε of room)
+    rates = fisher.noise_rates("fixed")
+    y, x = np.mgrid[0:30, 0:8]
+    s = 0.3 + 0.5 * np.exp(-((y - 12.0) ** 2 + (x - 3.0) ** 2) / 20.0)
+    cov = fisher.noise_covariance(s, rates)
+    rhs = np.random.default_rng(0).normal(size=(s.size, 3))
+    sol = fisher.BandedCholesky(cov).solve(rhs)
+    ref = np.linalg.solve(cov, rhs)
+    assert np.linalg.norm(sol - ref) < 1e-8 * np.linalg.norm(ref)

@@ -21,7 +21,8 @@ kernel's reach). The information is taken in the Gaussian (large-count) form, me
 For uncorrelated counts this is exactly the Poisson information Σ λ'²/λ; the Gaussian form's
 covariance term ½ tr(Σ⁻¹ Σ' Σ⁻¹ Σ') is left out (it is not part of the Poisson information and
 is O(1/(γ s)) ≈ 1e-3 of the mean term at γ_p ≈ 400). Nuisance noise parameters are KNOWN
-(the `fixed` preset), not marginalised.
+(the `fixed` preset) in `noisy`; `efficient_fisher` marginalises the mean's nuisances (blur,
+scatter, background: what `in_population` draws per frame) with a cos² prior on their ranges.
 
 Bounds in normalised parameters (box → [0, 1]): the Cramér–Rao bound sqrt(diag F⁻¹); the van
 Trees (Bayesian Cramér–Rao) bound sqrt(diag (E_prior F + J_prior)⁻¹) with the product prior
@@ -105,6 +106,30 @@ def noise_covariance(signal: np.ndarray, rates: Mapping[str, tuple[float, float]
     return cov * scale**2
 
 
+def bandwidth(covariance: np.ndarray) -> int:
+    """Largest |i − j| with a non-zero covariance (a pixel's noise reaches ~2 kernel widths)."""
+    rows, cols = np.nonzero(covariance)
+    return int(np.max(np.abs(rows - cols))) if rows.size else 0
+
+
+class BandedCholesky:
+    """Cholesky factor of a symmetric positive-definite banded matrix (scipy's banded LAPACK):
+    n b² work instead of n³/3 for a radiograph's noise covariance (b ≈ 2 kernel widths × a
+    row of pixels ≈ 660 of n = 3,904 at 16 × 122)."""
+
+    def __init__(self, matrix: np.ndarray) -> None:
+        b = bandwidth(matrix)
+        n = matrix.shape[0]
+        band = np.zeros((b + 1, n))
+        for k in range(b + 1):  # upper form: band[b − k, j] = A[j − k, j]
+            band[b - k, k:] = np.diagonal(matrix, k)
+        self.factor = sla.cholesky_banded(band, lower=False)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """A⁻¹ rhs."""
+        return sla.cho_solve_banded((self.factor, False), rhs)
+
+
 def gaussian_fisher(derivative: np.ndarray, covariance: np.ndarray | None = None,
                     sigma: float | None = None) -> np.ndarray:
     """Mean-term Fisher information Dᵀ Σ⁻¹ D of a Gaussian observable.
@@ -161,8 +186,12 @@ def d_criterion(mean_fisher: np.ndarray, prior_information: float = COS2_PRIOR_I
     return float(logdet) if sign > 0 else -math.inf
 
 
-def efficient_fisher(fisher: np.ndarray, n_interest: int) -> np.ndarray:
-    """Fisher information of the first `n_interest` parameters with the rest unknown
-    (the Schur complement F_aa − F_ab F_bb⁻¹ F_ba: nuisance parameters marginalised)."""
+def efficient_fisher(fisher: np.ndarray, n_interest: int, nuisance_prior: float = 0.0
+                     ) -> np.ndarray:
+    """Fisher information of the first `n_interest` parameters with the rest unknown: the
+    Schur complement F_aa − F_ab (F_bb + J_b I)⁻¹ F_ba, `nuisance_prior` J_b the prior
+    information of each nuisance parameter (0: nuisances free; 4π²: the cos² prior on their
+    range, all in units of their ranges)."""
     a, b = slice(0, n_interest), slice(n_interest, None)
-    return fisher[a, a] - fisher[a, b] @ np.linalg.solve(fisher[b, b], fisher[b, a])
+    fbb = fisher[b, b] + nuisance_prior * np.eye(fisher.shape[0] - n_interest)
+    return fisher[a, a] - fisher[a, b] @ np.linalg.solve(fbb, fisher[b, a])
