@@ -211,3 +211,39 @@ def convergence(jacobians: Sequence[Jacobian], observable: str) -> np.ndarray:
         with np.errstate(divide="ignore", invalid="ignore"):
             out[i] = np.where(norm > 0, np.linalg.norm(b - a, axis=1) / norm, np.nan)
     return out
+
+
+#: Nuisance parameters of the noisy radiograph's mean that `in_population` draws per frame.
+NUISANCE: tuple[tuple[str, str], ...] = (
+    ("source_blur", "sigma_u"), ("source_blur", "sigma_v"), ("source_blur", "angle"),
+    ("scatter", "kappa"), ("scatter", "sigma"),
+    ("background", "a"), ("background", "b"), ("background", "level"))
+
+
+def nuisance_jacobian(ds: xr.Dataset, frame: int, step: float = 1e-3,
+                      radiography_config: dict[str, Any] | None = None
+                      ) -> tuple[np.ndarray, np.ndarray]:
+    """∂(noisy mean)/∂η of one frame for each nuisance parameter η of `NUISANCE`, per width of
+    its `in_population` range (units of I0), by central differences of step `step` widths
+    around the `fixed` preset's values. Returns (derivative (8, rows, cols), widths (8,))."""
+    from radiography.presets import PRESETS
+
+    fixed, population = PRESETS[NOISE_PRESET], PRESETS["in_population"]
+    cfg = dict(radiography_config or {})
+    off = sorted({*cfg.get("disable", ()), "gamma", "photon"})
+    one = ds.isel(time=[frame])
+    out, widths = [], []
+    for component, param in NUISANCE:
+        lo, hi = population[component][param]
+        width = hi - lo
+        value = fixed[component][param][0]
+        images = []
+        for sign in (1.0, -1.0):
+            ranges = {c: {p: float(v[0]) for p, v in ps.items()} for c, ps in fixed.items()}
+            ranges[component][param] = value + sign * step * width
+            images.append(radiography.radiograph(one, config={**cfg, "disable": off,
+                                                              "ranges": ranges},
+                                                 noise=NOISE_PRESET)["noisy"].values[0])
+        out.append((images[0] - images[1]) / (2 * step))
+        widths.append(width)
+    return np.asarray(out), np.asarray(widths)
