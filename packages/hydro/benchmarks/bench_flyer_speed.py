@@ -25,7 +25,7 @@ import numba
 numba.set_num_threads(1)
 from hydro import load_scene, run
 from hydro.scenes.flyer_plate import overrides
-from hydro.solver.select import build_simulation
+from hydro.solver.build import build_simulation
 
 def scene(nr, nz):
     return load_scene("flyer_plate", {**overrides("high"), "grid.nr": nr, "grid.nz": nz})

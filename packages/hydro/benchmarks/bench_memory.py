@@ -29,7 +29,7 @@ def scene(case, small):
         return load_scene("sod_z", {**over, "grid.r": [0.0, 1.0]}), "sod_z, ideal gas"
     full = load_scene("flyer_plate", grid)
     try:
-        from hydro.solver.select import build_simulation
+        from hydro.solver.build import build_simulation
         build_simulation(full)
         return full, "flyer_plate, full physics"
     except UnsupportedSceneError:

@@ -15,7 +15,7 @@ import tomllib
 
 from hydro.scene import scene_from_document
 from hydro.scenes import builtin_scene_text
-from hydro.solver.select import build_simulation
+from hydro.solver.build import build_simulation
 
 NR, NZ = 32, 244
 END = 12.0e-6

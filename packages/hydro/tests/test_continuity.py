@@ -16,8 +16,10 @@ from hydro import load_scene, sensitivity
 from hydro.materials import porosity
 from hydro.scene import scene_from_document
 from hydro.scenes.flyer_plate import inferred_parameters, overrides, planar_column
-from hydro.solver import free_surface, interface, porous_update
-from hydro.solver.layout import NG
+from hydro.solver.boundaries import free_surface
+from hydro.solver.cell_physics import porous_update
+from hydro.solver.grid.layout import NG
+from hydro.solver.remap import interface
 
 RMS_BOUND, CELL_BOUND = 1e-6, 1e-4
 
@@ -150,7 +152,7 @@ def test_a_slow_receding_boundary_node_is_a_partial_free_surface():
     density = np.ones((nz + 2 * NG, nr + 2 * NG))
     volume = np.ones_like(density)
     bc = np.array([3, 3, 3, 3], dtype=np.int64)  # every side outflow
-    from hydro.solver.layout import OUTFLOW
+    from hydro.solver.grid.layout import OUTFLOW
     bc[:] = OUTFLOW
     k = NG + 2
     for u, weight in ((-1e-11, 0.0), (1e-11, 1e-9), (0.5 * free_surface.U_FREE, 0.5),
@@ -205,7 +207,7 @@ def test_a_nearly_pure_stencil_blends_the_van_leer_face_value_in():
     'mixed' cell to `interface.classify`) is the pure run's van Leer value to round-off, and
     the slope fades out linearly over PURE_BLEND (before: donor cell as soon as the neighbour
     counted as mixed, a jump of the whole slope term)."""
-    from hydro.solver import mixed_remap
+    from hydro.solver.remap import mixed_remap
 
     pure_flux = mixed_remap._pure_flux.py_func
     blend = mixed_remap.PURE_BLEND
@@ -228,8 +230,8 @@ def test_the_viscosity_limiter_ignores_jumps_at_round_off_and_keeps_resolved_one
     background's round-off) give ψ = 0 whatever their signs, so q is its full, vanishing
     value and a last-bit change of a neighbour moves it by nothing; resolved jumps give the
     plain ratio's ψ to (δ/Δu)² (smooth: ψ = 1, q ≈ 0; a shock: ψ = 0)."""
-    from hydro.solver.layout import Q_LINEAR, Q_QUADRATIC
-    from hydro.solver.viscosity import Q_RATIO_FLOOR, _limited_q
+    from hydro.solver.grid.layout import Q_LINEAR, Q_QUADRATIC
+    from hydro.solver.lagrange.viscosity import Q_RATIO_FLOOR, _limited_q
 
     rho, c = 2.7, 5.0e5
     du = -1.0e-11

@@ -27,7 +27,8 @@ import pytest
 from hydro import load_scene
 from hydro.scenes.flyer_plate import inferred_parameters, overrides, parameter_box
 from hydro.solver import diagnostics as diag
-from hydro.solver.select import build_simulation
+from hydro.solver.boundaries import side_fluxes as sides
+from hydro.solver.build import build_simulation
 
 CORNER_SEED = 20240604
 N_RANDOM_CORNERS = 30
@@ -67,7 +68,7 @@ def run_checked(over: dict, nr: int, nz: int, end: float = END) -> dict[str, flo
         alpha = f["distension"][al][present]  # empty for the bare steel wall
         assert np.all(alpha >= 1.0) and np.all(alpha <= alpha0 * (1.0 + 1e-12))
         # mass in the grid = start + what crossed the sides (only void can come in)
-        books = sim.totals()[diag.MASS] - sim.stats.boundary[diag.MASS_IN] * sim.measure
+        books = sim.totals()[diag.MASS] - sim.stats.boundary[sides.MASS_IN] * sim.measure
         assert books == pytest.approx(start_mass, rel=1e-10)
     assert sim.stats.time == pytest.approx(end, rel=1e-12)
     ratio = sim.stats.dt_min / sim.stats.dt_first

@@ -154,7 +154,7 @@ def test_invalid_toml_file_names_the_file(tmp_path):
 def test_tension_limit_is_parsed_overridable_and_defaults_to_none():
     import math
 
-    from hydro.solver.tension import default_tension_limit, tension_limit
+    from hydro.solver.cell_physics.tension import default_tension_limit, tension_limit
 
     plain = load_scene("flyer_plate")
     assert plain.materials["steel"].tension_limit is None

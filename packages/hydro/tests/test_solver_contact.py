@@ -21,8 +21,8 @@ import pytest
 from hydro.exact import planar_impact
 from hydro.scene import scene_from_document
 from hydro.scenes.flyer_plate import planar_column
-from hydro.solver.layout import NG
-from hydro.solver.select import build_simulation
+from hydro.solver.build import build_simulation
+from hydro.solver.grid.layout import NG
 
 GAP_TOP = 10.0  # cm: the sample's top face; the flyer starts at 10.1
 

@@ -11,14 +11,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hydro.solver.interface import (
+from hydro.solver.remap.interface import (
     area_below,
     classify,
     line_constant,
     reconstruct,
     slab_fraction,
 )
-from hydro.solver.mixed_remap import _shares
+from hydro.solver.remap.mixed_remap import _shares
 
 
 def _clip_area(a: float, b: float, d: float, x0: float, x1: float, y0: float, y1: float):

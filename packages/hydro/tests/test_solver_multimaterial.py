@@ -27,8 +27,8 @@ from hydro.scene import scene_from_document
 from hydro.scenes import builtin_scene_text
 from hydro.solver import Simulation
 from hydro.solver import diagnostics as diag
+from hydro.solver.build import build_simulation
 from hydro.solver.multi import MultiMaterialSimulation
-from hydro.solver.select import build_simulation
 
 SPEED = 1.0e5  # cm/s, the translating block
 MIXED = 1.0e-6  # a cell is mixed if its block fraction is in (MIXED, 1 − MIXED)

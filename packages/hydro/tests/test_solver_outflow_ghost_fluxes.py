@@ -15,12 +15,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hydro.solver import boundaries as bnd
-from hydro.solver.ghost_fluxes import outflow_ghost_fluxes_r, outflow_ghost_fluxes_z
-from hydro.solver.interface import classify, reconstruct
-from hydro.solver.layout import NG, OUTFLOW, REFLECT
-from hydro.solver.mixed_remap import material_fluxes_z
-from hydro.solver.momentum import node_masses_z
+from hydro.solver.boundaries import halo as bnd
+from hydro.solver.boundaries.ghost_fluxes import outflow_ghost_fluxes_r, outflow_ghost_fluxes_z
+from hydro.solver.grid.layout import NG, OUTFLOW, REFLECT
+from hydro.solver.remap.interface import classify, reconstruct
+from hydro.solver.remap.mixed_remap import material_fluxes_z
+from hydro.solver.remap.momentum import node_masses_z
 
 RHO = 2.0  # g/cm³
 SIGMA = 1.0e-2  # swept fraction of every (unit-volume) cell: a uniform upward flow
@@ -117,7 +117,7 @@ def test_low_speed_flyer_plate_at_the_papers_resolution_reaches_12_us():
     # stopped at step 641, 9.74 µs ("time step 2.6e-63 s below the floor") before the fix
     from hydro.scene import load_scene
     from hydro.scenes.flyer_plate import overrides
-    from hydro.solver.select import build_simulation
+    from hydro.solver.build import build_simulation
 
     sim = build_simulation(load_scene("flyer_plate", overrides("low")))
     start = sim.material_totals()[0].sum()

@@ -16,7 +16,7 @@ import pytest
 
 from hydro.exact.piston import porous_piston, release_alpha
 from hydro.scene import load_scene
-from hydro.solver.select import build_simulation
+from hydro.solver.build import build_simulation
 
 TOL = 0.02  # the issue's bar: front speeds and states within 2% of the exact solution
 
@@ -133,7 +133,7 @@ def test_update_kernel_agrees_with_the_point_update_including_its_shortcuts():
     elastic one below the crush curve, a fully compacted one (the α = 1 shortcut) and an
     unshocked one in round-off tension at α0 (the tension shortcut, from (0, α0))."""
     from hydro.materials import porosity as pa
-    from hydro.solver.porous_update import porous_update_present
+    from hydro.solver.cell_physics.porous_update import porous_update_present
 
     material = load_scene("porous_piston").materials["aluminum"]
     eid, ep, pp = material.eos_id, material.eos_params, material.porosity_params
@@ -165,7 +165,7 @@ def test_update_kernel_agrees_with_the_point_update_including_its_shortcuts():
 
 
 def test_a_scene_without_porosity_calls_no_porosity_kernel(monkeypatch):
-    import hydro.solver.porosity_step as porosity_step
+    import hydro.solver.cell_physics.porosity_step as porosity_step
 
     def forbidden(*args):
         raise AssertionError("a P–α kernel ran in a scene without porosity")

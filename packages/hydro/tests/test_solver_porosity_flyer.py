@@ -1,5 +1,5 @@
 """The paper's flyer plate with P–α aluminium (and the steel's strength) runs, and its outflow
-sides let only void in (`hydro.solver.void_inflow`)."""
+sides let only void in (`hydro.solver.boundaries.void_inflow`)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ import numpy as np
 from hydro.scene import scene_from_document
 from hydro.scenes import builtin_scene_text
 from hydro.solver import diagnostics as diag
-from hydro.solver.select import build_simulation
+from hydro.solver.boundaries import side_fluxes as sides
+from hydro.solver.build import build_simulation
 
 
 def _flyer(nr: int, nz: int):
@@ -37,7 +38,7 @@ def test_flyer_plate_with_porosity_runs_to_12_microseconds_and_takes_in_no_mass(
         alpha = f["distension"][al][frac[al] > 0.0]
         assert alpha.min() >= 1.0 and alpha.max() <= a0
         mass = sim.totals()[diag.MASS]
-        came_in = sim.stats.boundary[diag.MASS_IN] * sim.measure
+        came_in = sim.stats.boundary[sides.MASS_IN] * sim.measure
         grid_mass.append(mass)
         books.append(mass - came_in)
     assert sim.stats.time == 12.0e-6

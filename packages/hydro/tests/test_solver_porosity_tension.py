@@ -1,4 +1,4 @@
-"""Tension cutoff (`hydro.solver.tension`): spall instead of unbounded tension.
+"""Tension cutoff (`hydro.solver.cell_physics.tension`): spall instead of unbounded tension.
 
 Two steel plates in contact flying apart at ±1e4 cm/s (void outside them). Without a cutoff the
 contact would sit at P* ≈ −ρ0 c0 u = −3.6e10 dyne/cm²; with steel's default limit
@@ -16,8 +16,8 @@ import pytest
 
 from hydro.materials import eos as eos_point
 from hydro.scene import load_scene, scene_from_document
-from hydro.solver.select import build_simulation
-from hydro.solver.tension import cut_density, default_tension_limit, tension_cutoff
+from hydro.solver.build import build_simulation
+from hydro.solver.cell_physics.tension import cut_density, default_tension_limit, tension_cutoff
 
 STEEL = {"model": "mie_gruneisen", "rho0": 7.81, "cs": 4.58e5, "s": 1.49, "gamma0": 1.69,
          "cv": 5.091e10}
@@ -166,8 +166,8 @@ def test_cutoff_puts_the_material_at_its_limit_keeping_mass_energy_and_volume(po
 
 @pytest.mark.parametrize(("limit", "multi"), [(None, False), ("none", False), (-5.0e9, True)])
 def test_a_scene_set_finite_limit_sends_one_material_to_the_multi_material_path(limit, multi):
+    from hydro.solver.build import needs_multi_material
     from hydro.solver.multi import MultiMaterialSimulation
-    from hydro.solver.select import needs_multi_material
 
     steel = {"eos": STEEL} if limit is None else {"eos": STEEL, "tension_limit": limit}
     scene = scene_from_document({

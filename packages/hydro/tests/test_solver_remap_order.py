@@ -23,10 +23,10 @@ from hydro import load_scene, run
 from hydro.exact.norms import error_norms
 from hydro.scene import scene_from_document
 from hydro.scenes import acoustic_pulse, builtin_scene_text
-from hydro.solver import diagnostics as diag
-from hydro.solver import remap
-from hydro.solver.layout import NG
-from hydro.solver.select import build_simulation
+from hydro.solver.boundaries import side_fluxes as sides
+from hydro.solver.build import build_simulation
+from hydro.solver.grid.layout import NG
+from hydro.solver.remap import remap
 
 FIRST = {"solver": {"remap_order": 1}}
 SPEED = 1.0e5  # cm/s, the translating block
@@ -68,7 +68,7 @@ def test_translating_block_at_first_order_conserves_mass_and_stays_at_rest():
     steel = scene.material_names.index("steel")
     assert after[0, steel] == pytest.approx(before[0, steel], rel=1e-13)  # the block's mass
     assert after[1, steel] == pytest.approx(before[1, steel], rel=1e-10)  # and its volume
-    entered = sim.stats.boundary[diag.MASS_IN] * sim.measure  # < 0: the aluminium leaving
+    entered = sim.stats.boundary[sides.MASS_IN] * sim.measure  # < 0: the aluminium leaving
     assert entered < 0.0
     assert after[0].sum() == pytest.approx(before[0].sum() + entered, rel=1e-12)
     f = sim.fields()

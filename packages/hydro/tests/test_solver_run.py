@@ -11,7 +11,7 @@ from hydro.cli import main
 from hydro.scene import scene_from_document
 from hydro.solver import SolverError, UnsupportedSceneError
 from hydro.solver import diagnostics as diag
-from hydro.solver.layout import NG
+from hydro.solver.grid.layout import NG
 
 
 def _sod(**overrides):
@@ -71,7 +71,7 @@ def test_reading_the_fields_does_not_change_the_run():
     the step left (the flyer plate spalls by 4 µs at this size, where the tension cutoff once
     re-mixed the cells without the steel's elastic sound speed)."""
     from hydro.scenes.flyer_plate import overrides
-    from hydro.solver.select import build_simulation
+    from hydro.solver.build import build_simulation
 
     scene = load_scene("flyer_plate", {**overrides("high"), "grid.nr": 8, "grid.nz": 61})
     states = []

@@ -18,11 +18,11 @@ import pytest
 from hydro.exact import elastic_plastic_piston
 from hydro.materials import layout as ML
 from hydro.scene import Grid, load_scene, scene_from_document
-from hydro.solver import strength_kernels as sk
-from hydro.solver.layout import NG
-from hydro.solver.mesh import build_mesh
+from hydro.solver.build import build_simulation
+from hydro.solver.cell_physics import strength_kernels as sk
+from hydro.solver.grid.layout import NG
+from hydro.solver.grid.mesh import build_mesh
 from hydro.solver.multi import MultiMaterialSimulation
-from hydro.solver.select import build_simulation
 
 UP = 3.0e4  # cm/s, the scene's piston speed
 RNG_SEED = 20261212

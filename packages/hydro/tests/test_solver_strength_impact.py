@@ -21,8 +21,8 @@ from hydro.exact import planar_impact
 from hydro.materials import layout as ML
 from hydro.scene import scene_from_document
 from hydro.scenes import builtin_scene_text
-from hydro.solver.layout import NG
-from hydro.solver.select import build_simulation
+from hydro.solver.build import build_simulation
+from hydro.solver.grid.layout import NG
 
 END = 1.5e-6  # s
 Z0 = 1.2  # cm, the impact plane

@@ -22,8 +22,8 @@ from hydro.exact import planar_impact
 from hydro.materials import layout as ML
 from hydro.scene import scene_from_document
 from hydro.scenes import builtin_scene_text
-from hydro.solver.layout import NG
-from hydro.solver.select import build_simulation
+from hydro.solver.build import build_simulation
+from hydro.solver.grid.layout import NG
 
 #: end times (s): the low speed's compaction wave is slow, so it runs longer to leave room
 #: behind it; both end before the release from the flyer's rear surface reaches the interface

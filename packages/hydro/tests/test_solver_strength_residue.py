@@ -16,10 +16,10 @@ import pytest
 
 from hydro.scene import load_scene
 from hydro.scenes.flyer_plate import overrides
-from hydro.solver import strength_kernels as sk
-from hydro.solver.layout import NG
-from hydro.solver.select import build_simulation
-from hydro.solver.strength_remap import remap_stress
+from hydro.solver.build import build_simulation
+from hydro.solver.cell_physics import strength_kernels as sk
+from hydro.solver.cell_physics.strength_remap import remap_stress
+from hydro.solver.grid.layout import NG
 
 needs_jit = pytest.mark.skipif(numba.config.DISABLE_JIT, reason="solver run: too slow without JIT")
 

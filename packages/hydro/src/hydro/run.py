@@ -14,9 +14,10 @@ from hydro.output import SCHEMA_VERSION, Snapshot, build_dataset
 from hydro.scene import Scene
 from hydro.solver import Simulation
 from hydro.solver import diagnostics as diag
-from hydro.solver import layout as L
+from hydro.solver.boundaries import side_fluxes as sides
+from hydro.solver.build import build_simulation
+from hydro.solver.grid import layout as L
 from hydro.solver.multi import MultiMaterialSimulation
-from hydro.solver.select import build_simulation
 from hydro.solver.support import single_material
 
 if TYPE_CHECKING:
@@ -28,7 +29,7 @@ def run(scene: Scene, progress: bool = False) -> xr.Dataset:
 
     `progress=True` shows a progress bar in simulated time. A scene of one material covering
     the grid runs the single-material solver; several materials or void run the
-    multi-material one (`hydro.solver.select`). Raises `hydro.solver.UnsupportedSceneError`
+    multi-material one (`hydro.solver.build`). Raises `hydro.solver.UnsupportedSceneError`
     (a `NotImplementedError`) for a scene needing what is not built yet (porosity, strength,
     inflow with several materials), and
     `hydro.solver.SolverError` naming step, time, cell and reason when a run cannot go on.
@@ -114,7 +115,7 @@ def physics_used(scene: Scene, sim: Simulation) -> list[str]:
 
 def _material_physics(scene: Scene, used: list[str]) -> list[str]:
     """P–α, strength and tension-cutoff entries of the `physics` attribute (multi-material path)."""
-    from hydro.solver.tension import tension_limit
+    from hydro.solver.cell_physics.tension import tension_limit
 
     entries = []
     for name in used:
@@ -142,12 +143,12 @@ def _snapshot(sim: Simulation) -> Snapshot:
         "internal_energy": totals[diag.INTERNAL_ENERGY],
         "kinetic_energy": totals[diag.KINETIC_ENERGY],
         "total_energy": totals[diag.INTERNAL_ENERGY] + totals[diag.KINETIC_ENERGY],
-        "boundary_mass_in": inflow[diag.MASS_IN],
-        "boundary_internal_energy_in": inflow[diag.INTERNAL_ENERGY_IN],
-        "boundary_kinetic_energy_in": inflow[diag.KINETIC_ENERGY_IN],
-        "boundary_work_in": inflow[diag.WORK_IN],
-        "boundary_momentum_r_in": inflow[diag.MOMENTUM_R_IN],
-        "boundary_momentum_z_in": inflow[diag.MOMENTUM_Z_IN],
+        "boundary_mass_in": inflow[sides.MASS_IN],
+        "boundary_internal_energy_in": inflow[sides.INTERNAL_ENERGY_IN],
+        "boundary_kinetic_energy_in": inflow[sides.KINETIC_ENERGY_IN],
+        "boundary_work_in": inflow[sides.WORK_IN],
+        "boundary_momentum_r_in": inflow[sides.MOMENTUM_R_IN],
+        "boundary_momentum_z_in": inflow[sides.MOMENTUM_Z_IN],
     }
     distension = None
     if isinstance(sim, MultiMaterialSimulation):

@@ -18,7 +18,7 @@ from hydro.scene import Scene
 from hydro.scene.gauges import variable_names
 from hydro.scene.model import GAUGE_FIELDS, Gauge
 from hydro.solver import Simulation
-from hydro.solver.layout import NG
+from hydro.solver.grid.layout import NG
 from hydro.solver.multi import MultiMaterialSimulation
 from hydro.solver.support import single_material
 

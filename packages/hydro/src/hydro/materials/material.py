@@ -2,7 +2,7 @@
 
 A material is an EoS plus optional P–α porosity and optional von Mises strength, and an optional
 tension limit P_min (dyne/cm², ≤ 0; −inf for no cutoff; None: the solver's default,
-`hydro.solver.tension.default_tension_limit`). Porosity and
+`hydro.solver.cell_physics.tension.default_tension_limit`). Porosity and
 strength need a solid reference state (ρ0, cs), so they require the Mie–Grüneisen EoS or a
 table with a 201 record (`TabulatedEos`, cs = √(K0/ρ0)). The
 cross-constraints ρ_p < ρ0 and ce ≤ cs are checked here and reported with dotted fields

@@ -47,10 +47,11 @@ states far from any physical one (the fully compacted trial α = 1 of a distende
 the solid at the bulk density with the bulk energy: T < 0 for the analytic aluminium), and
 the interface's mixed cells carry traces of a material (volume fraction ~1e-11) at extreme
 densities; a NaN there would stop the run. A material that is really present outside its
-table is an error: the solver's end-of-step check (`hydro.solver.eos_table`) stops the run
-when a tabulated material with volume fraction ≥ `hydro.solver.eos_table.FRAC_CHECK` is at a
-density outside the grid or an energy above the last isotherm, naming the material, the
-variable and the value (`TableRangeError`). Below the first isotherm is allowed: that
+table is an error: the solver's end-of-step check (`hydro.solver.cell_physics.eos_table`)
+stops the run when a tabulated material with volume fraction ≥
+`hydro.solver.cell_physics.eos_table.FRAC_CHECK` is at a density outside the grid or an
+energy above the last isotherm, naming the material, the variable and the value
+(`TableRangeError`). Below the first isotherm is allowed: that
 continuation is the Mie–Grüneisen physics of the cold edge.
 
 Packed layout (`params`, float64): slots of `layout` (`TB_NR`, `TB_NT`, …) then the ρ grid

@@ -137,7 +137,7 @@ class SolverOptions:
     """Numerical switches of the solver (`[solver]` table).
 
     `remap_order`: 2 (default) gives every remap face value the van Leer limited slope
-    (`hydro.solver.remap`), 1 drops the slope term, leaving the donor cell's value (first
+    (`hydro.solver.remap.remap`), 1 drops the slope term, leaving the donor cell's value (first
     order; for the accuracy benchmark's first- against second-order comparison).
     """
 

@@ -14,7 +14,7 @@ import numpy as np
 
 from hydro.exact.noh import Noh
 from hydro.scene import Scene, SceneError
-from hydro.solver.inflow import InflowProfile
+from hydro.solver.boundaries.inflow import InflowProfile
 
 
 def _check(scene: Scene) -> None:

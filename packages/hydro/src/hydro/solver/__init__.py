@@ -5,12 +5,17 @@ scenes with several materials or void (mixed-cell closure, Youngs PLIC remap);
 `build_simulation` picks one for a scene, and `hydro.run` wraps it into the output dataset.
 Errors: `SolverError` (a run that cannot go on) and `UnsupportedSceneError` (a capability still
 missing). Algorithm, coefficients and verification: docs/solver.md.
+
+Folders, one part of the step each: `grid` (layout, mesh, state, initial state), `lagrange`
+(PdV, acceleration, viscosity, time step), `remap` (cell and node remap, PLIC interfaces),
+`cell_physics` (EoS, porosity, strength, tension cutoff), `boundaries` (ghost layers, inflow,
+outflow, what crosses the sides). `driver`, `multi` and `build` hold the runs themselves.
 """
 
+from hydro.solver.build import build_simulation
 from hydro.solver.driver import RunStats, Simulation
 from hydro.solver.errors import SolverError, UnsupportedSceneError
 from hydro.solver.multi import MultiMaterialSimulation
-from hydro.solver.select import build_simulation
 
 __all__ = ["MultiMaterialSimulation", "RunStats", "Simulation", "SolverError",
            "UnsupportedSceneError", "build_simulation"]

@@ -8,24 +8,28 @@ import numpy as np
 
 from hydro.materials import Material
 from hydro.scene import Scene
-from hydro.solver import boundaries as bnd
 from hydro.solver import diagnostics as diag
-from hydro.solver import initial
-from hydro.solver import layout as L
-from hydro.solver.eos_table import check_tables
-from hydro.solver.eos_update import eos_update
+from hydro.solver.boundaries import halo as bnd
+from hydro.solver.boundaries import side_fluxes as sides
+from hydro.solver.boundaries.inflow import Inflow, InflowProfile
+from hydro.solver.cell_physics.eos_table import check_tables
+from hydro.solver.cell_physics.eos_update import eos_update
 from hydro.solver.errors import SolverError
-from hydro.solver.inflow import Inflow, InflowProfile
-from hydro.solver.kinetic_energy import deposit_kinetic_energy_nonnegative
-from hydro.solver.lagrange_directional import accelerate_directional, pdv_directional
-from hydro.solver.mesh import Mesh, build_mesh
-from hydro.solver.momentum import (
+from hydro.solver.grid import initial
+from hydro.solver.grid import layout as L
+from hydro.solver.grid.mesh import Mesh, build_mesh
+from hydro.solver.grid.state import State, allocate
+from hydro.solver.lagrange.lagrange_directional import accelerate_directional, pdv_directional
+from hydro.solver.lagrange.timestep import cell_times
+from hydro.solver.lagrange.viscosity import directional_viscosity
+from hydro.solver.remap.kinetic_energy import deposit_kinetic_energy_nonnegative
+from hydro.solver.remap.momentum import (
     advect_velocity_r,
     advect_velocity_z,
     node_masses_r,
     node_masses_z,
 )
-from hydro.solver.remap import (
+from hydro.solver.remap.remap import (
     cell_fluxes_r,
     cell_fluxes_z,
     cell_update_r,
@@ -33,9 +37,6 @@ from hydro.solver.remap import (
     sweep_volumes,
     volume_fluxes,
 )
-from hydro.solver.state import State, allocate
-from hydro.solver.timestep import cell_times
-from hydro.solver.viscosity import directional_viscosity
 
 #: a `free` side is an outflow side (ghost copies, void inflow) whose boundary nodes are
 #: always free surfaces (`free_surface`): `vacuum` marks it
@@ -46,14 +47,14 @@ _BC_IDS = {"reflect": L.REFLECT, "outflow": L.OUTFLOW, "free": L.OUTFLOW, "axis"
 @dataclass
 class RunStats:
     """What a run did: steps, smallest and last CFL-allowed dt (s), and what entered the sides
-    (`boundary`, slots `diagnostics.MASS_IN` … `MOMENTUM_Z_IN`; per radian if cylindrical)."""
+    (`boundary`, slots `side_fluxes.MASS_IN` … `MOMENTUM_Z_IN`; per radian if cylindrical)."""
 
     steps: int = 0
     time: float = 0.0
     dt_min: float = np.inf
     dt_last: float = 0.0
     dt_first: float = 0.0
-    boundary: np.ndarray = field(default_factory=lambda: np.zeros(diag.N_BOUNDARY))
+    boundary: np.ndarray = field(default_factory=lambda: np.zeros(sides.N_BOUNDARY))
 
 
 class Simulation:
@@ -64,7 +65,7 @@ class Simulation:
                  inflow: dict[str, InflowProfile] | None = None,
                  fractions: np.ndarray | None = None) -> None:
         """`fractions` (n_regions' materials, nz, nr): the scene's region volume fractions
-        (`initial.region_fractions`) where the caller has them (`select.build_simulation`),
+        (`initial.region_fractions`) where the caller has them (`build.build_simulation`),
         else computed here."""
         self._common(scene, kinetic_energy_fix, inflow)
         self.eos_id = material.eos_id
@@ -102,7 +103,7 @@ class Simulation:
         #: 1 on the boundary nodes that are free surfaces this step (`free_surface`; only the
         #: multi-material path marks any), 0 elsewhere
         self.free_nodes = np.zeros_like(self.state.vel_r0)
-        self.inflow = Inflow(scene, self.mesh, inflow)  # profiles: hydro.solver.inflow
+        self.inflow = Inflow(scene, self.mesh, inflow)  # profiles: hydro.solver.boundaries.inflow
 
     def _halo_start(self) -> None:
         s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
@@ -175,7 +176,7 @@ class Simulation:
         s, m = self.state, self.mesh
         volume_fluxes(dt, m.area_r, m.area_z, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
                       s.vol_flux_r, s.vol_flux_z)
-        diag.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
+        sides.boundary_forces_directional(dt, s.pressure, s.visc_r, s.visc_z, s.vol_flux_r,
                                          s.vol_flux_z, m.volume, m.area_r, m.area_z, m.dr,
                                          self.free_nodes, m.nr, m.nz, self.stats.boundary)
 
@@ -197,13 +198,13 @@ class Simulation:
             vol_flux, mass_flux, energy_flux, n_along = (s.vol_flux_r, s.mass_flux_r,
                                                          s.energy_flux_r, nr)
             fluxes, advected, update, halo_faces, node_masses, advect = (
-                cell_fluxes_r, diag.boundary_advection_r, cell_update_r, bnd.halo_faces_r,
+                cell_fluxes_r, sides.boundary_advection_r, cell_update_r, bnd.halo_faces_r,
                 node_masses_r, advect_velocity_r)
         else:
             vol_flux, mass_flux, energy_flux, n_along = (s.vol_flux_z, s.mass_flux_z,
                                                          s.energy_flux_z, nz)
             fluxes, advected, update, halo_faces, node_masses, advect = (
-                cell_fluxes_z, diag.boundary_advection_z, cell_update_z, bnd.halo_faces_z,
+                cell_fluxes_z, sides.boundary_advection_z, cell_update_z, bnd.halo_faces_z,
                 node_masses_z, advect_velocity_z)
         fluxes(vol_flux, s.density1, s.energy1, s.pre_vol, mass_flux, energy_flux, n_along,
                self.slope)

@@ -5,7 +5,7 @@ import math
 from numba import njit
 
 from hydro.solver import diagnostics as diag
-from hydro.solver.layout import NG
+from hydro.solver.grid.layout import NG
 
 #: Round-off allowed on a volume fraction outside [0, 1] and on their sum above 1.
 FRAC_SLACK = 1.0e-9

@@ -14,7 +14,7 @@ At the end of every step a material below its tension limit opens into void (`te
 Outflow sides let material out but only void in (`void_inflow`); their ghost cells move
 along the side what the boundary cells move (`ghost_fluxes`); where their boundary moves into
 the grid it is a free surface in the Lagrangian step (`free_surface`).
-Single-material scenes without void or porosity never come here (`select.build_simulation`).
+Single-material scenes without void or porosity never come here (`build.build_simulation`).
 """
 
 from __future__ import annotations
@@ -23,38 +23,39 @@ import numpy as np
 
 from hydro.materials.tabulated_eos import stack_eos_params
 from hydro.scene import Scene
-from hydro.solver import boundaries as bnd
 from hydro.solver import diagnostics as diag
-from hydro.solver import initial
-from hydro.solver import layout as L
+from hydro.solver.boundaries import halo as bnd
+from hydro.solver.boundaries import side_fluxes as sides
+from hydro.solver.boundaries.free_surface import free_surface_nodes, receding_nodes
+from hydro.solver.boundaries.ghost_fluxes import outflow_ghost_fluxes_r, outflow_ghost_fluxes_z
+from hydro.solver.boundaries.void_inflow import void_ghosts_r, void_ghosts_z
+from hydro.solver.cell_physics.eos_table import check_tables
+from hydro.solver.cell_physics.eos_update import eos_update_present
+from hydro.solver.cell_physics.porosity_step import Porosity, build_porosity
+from hydro.solver.cell_physics.strength import Strength, build_strength
+from hydro.solver.cell_physics.tension import tension_cutoff, tension_limits
 from hydro.solver.driver import Simulation
-from hydro.solver.eos_table import check_tables
-from hydro.solver.eos_update import eos_update_present
 from hydro.solver.errors import SolverError
-from hydro.solver.free_surface import free_surface_nodes, receding_nodes
-from hydro.solver.ghost_fluxes import outflow_ghost_fluxes_r, outflow_ghost_fluxes_z
-from hydro.solver.interface import classify, reconstruct
-from hydro.solver.lagrange_directional import accelerate_directional
+from hydro.solver.grid import initial
+from hydro.solver.grid import layout as L
+from hydro.solver.grid.mixed_state import MaterialState, allocate_materials
+from hydro.solver.lagrange.lagrange_directional import accelerate_directional
+from hydro.solver.lagrange.mixed_lagrange import mix_cells, pdv_mixed
 from hydro.solver.mixed_checks import REASONS, first_bad_cell_mixed
-from hydro.solver.mixed_lagrange import mix_cells, pdv_mixed
-from hydro.solver.mixed_remap import (
+from hydro.solver.remap.interface import classify, reconstruct
+from hydro.solver.remap.mixed_remap import (
     deposit_kinetic_energy_mixed,
     material_fluxes_r,
     material_fluxes_z,
     material_update,
 )
-from hydro.solver.mixed_state import MaterialState, allocate_materials
-from hydro.solver.momentum import (
+from hydro.solver.remap.momentum import (
     advect_velocity_r,
     advect_velocity_z,
     node_masses_r,
     node_masses_z,
 )
-from hydro.solver.porosity_step import Porosity, build_porosity
-from hydro.solver.remap import sweep_volumes
-from hydro.solver.strength import Strength, build_strength
-from hydro.solver.tension import tension_cutoff, tension_limits
-from hydro.solver.void_inflow import void_ghosts_r, void_ghosts_z
+from hydro.solver.remap.remap import sweep_volumes
 
 
 class MultiMaterialSimulation(Simulation):
@@ -256,14 +257,14 @@ class MultiMaterialSimulation(Simulation):
                                         ms.aflux_r)
             mass_flux, energy_flux, n_along, dk, dj = s.mass_flux_r, s.energy_flux_r, nr, 0, 1
             fluxes, ghost_fluxes, advected, halo_faces, node_masses, advect = (
-                material_fluxes_r, outflow_ghost_fluxes_r, diag.boundary_advection_r,
+                material_fluxes_r, outflow_ghost_fluxes_r, sides.boundary_advection_r,
                 bnd.halo_faces_r, node_masses_r, advect_velocity_r)
         else:
             vol_flux, vf, mf, ef, af = (s.vol_flux_z, ms.vflux_z, ms.mflux_z, ms.eflux_z,
                                         ms.aflux_z)
             mass_flux, energy_flux, n_along, dk, dj = s.mass_flux_z, s.energy_flux_z, nz, 1, 0
             fluxes, ghost_fluxes, advected, halo_faces, node_masses, advect = (
-                material_fluxes_z, outflow_ghost_fluxes_z, diag.boundary_advection_z,
+                material_fluxes_z, outflow_ghost_fluxes_z, sides.boundary_advection_z,
                 bnd.halo_faces_z, node_masses_z, advect_velocity_z)
         fluxes(vol_flux, ms.frac1, ms.rho1, ms.ener1, s.pre_vol, *lines, n, vf, mf, ef,
                mass_flux, energy_flux, n_along, self.slope)

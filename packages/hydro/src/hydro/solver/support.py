@@ -21,19 +21,19 @@ def single_material(scene: Scene) -> Material:
         )
     material = scene.materials[used[0]]
     if material.porosity is not None:
-        # α lives in the multi-material state: `select.build_simulation` sends porous scenes
+        # α lives in the multi-material state: `build.build_simulation` sends porous scenes
         # there, so only a direct `driver.Simulation` of a porous scene gets here
         raise UnsupportedSceneError(
             "P–α porosity in the single-material solver",
-            f"materials.{material.name}.porosity: run it with select.build_simulation "
+            f"materials.{material.name}.porosity: run it with build.build_simulation "
             "(the multi-material path carries α)",
         )
     if material.strength is not None:
-        # the deviator lives beside the multi-material state: `select.build_simulation` sends
+        # the deviator lives beside the multi-material state: `build.build_simulation` sends
         # strength scenes there, so only a direct `driver.Simulation` of one gets here
         raise UnsupportedSceneError(
             "material strength in the single-material solver",
-            f"materials.{material.name}.strength: run it with select.build_simulation "
+            f"materials.{material.name}.strength: run it with build.build_simulation "
             "(the multi-material path carries the deviatoric stress)",
         )
     for side in ("r_min", "r_max", "z_min", "z_max"):
