@@ -230,8 +230,7 @@ def test_the_viscosity_limiter_ignores_jumps_at_round_off_and_keeps_resolved_one
     background's round-off) give ψ = 0 whatever their signs, so q is its full, vanishing
     value and a last-bit change of a neighbour moves it by nothing; resolved jumps give the
     plain ratio's ψ to (δ/Δu)² (smooth: ψ = 1, q ≈ 0; a shock: ψ = 0)."""
-    from hydro.solver.grid.layout import Q_LINEAR, Q_QUADRATIC
-    from hydro.solver.lagrange.viscosity import Q_RATIO_FLOOR, _limited_q
+    from hydro.solver.lagrange.viscosity import Q_LINEAR, Q_QUADRATIC, Q_RATIO_FLOOR, _limited_q
 
     rho, c = 2.7, 5.0e5
     du = -1.0e-11

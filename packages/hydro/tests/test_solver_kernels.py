@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hydro.solver.grid.layout import NG, Q_LINEAR, Q_QUADRATIC
+from hydro.solver.grid.layout import NG
 from hydro.solver.lagrange import viscosity
+from hydro.solver.lagrange.viscosity import Q_LINEAR, Q_QUADRATIC
 from hydro.solver.remap import momentum, remap
 
 NR, NZ = 7, 5

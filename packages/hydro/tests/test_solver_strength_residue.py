@@ -47,8 +47,8 @@ def _one_sweep(incoming_mass: float) -> np.ndarray:
     mflux[0, k, j + 1] = incoming_mass
     stress = np.zeros((1, sk.N_STRESS, *shape))
     stress[0, :, k, j] = DONOR_STRESS
-    work = np.zeros((sk.N_STRESS + 2, *shape))
-    remap_stress(vol_flux, frac, rho, pre_vol, mflux, np.array([0]), 0, 1, stress, work,
+    scratch = np.zeros((sk.N_STRESS + 2, *shape))
+    remap_stress(vol_flux, frac, rho, pre_vol, mflux, np.array([0]), 0, 1, stress, scratch,
                  np.array([YIELD]), nr, nz)
     return stress[0, :, k, j:j + 3]
 

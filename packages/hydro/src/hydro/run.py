@@ -16,7 +16,7 @@ from hydro.solver import Simulation
 from hydro.solver import diagnostics as diag
 from hydro.solver.boundaries import side_fluxes as sides
 from hydro.solver.build import build_simulation
-from hydro.solver.grid import layout as L
+from hydro.solver.lagrange import viscosity
 from hydro.solver.multi import MultiMaterialSimulation
 from hydro.solver.support import single_material
 
@@ -105,8 +105,8 @@ def physics_used(scene: Scene, sim: Simulation) -> list[str]:
         "hydrodynamics",
         *(f"eos {model}" for model in eos),
         *cells,
-        f"artificial viscosity (quadratic {L.Q_QUADRATIC:g}, linear {L.Q_LINEAR:g}, "
-        "Christensen limiter)",
+        f"artificial viscosity (quadratic {viscosity.Q_QUADRATIC:g}, "
+        f"linear {viscosity.Q_LINEAR:g}, Christensen limiter)",
         "split van Leer remap (second order)" if scene.solver.remap_order == 2
         else "split donor-cell remap (first order)",
         f"{scene.grid.geometry} geometry",

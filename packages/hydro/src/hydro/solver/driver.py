@@ -20,9 +20,9 @@ from hydro.solver.grid import layout as L
 from hydro.solver.grid.mesh import Mesh, build_mesh
 from hydro.solver.grid.state import State, allocate
 from hydro.solver.lagrange.lagrange_directional import accelerate_directional, pdv_directional
-from hydro.solver.lagrange.timestep import cell_times
-from hydro.solver.lagrange.viscosity import directional_viscosity
-from hydro.solver.remap.kinetic_energy import deposit_kinetic_energy_nonnegative
+from hydro.solver.lagrange.timestep import DT_FLOOR_FRACTION, DT_RISE, cell_times
+from hydro.solver.lagrange.viscosity import Q_LINEAR, Q_QUADRATIC, directional_viscosity
+from hydro.solver.remap.kinetic_energy import KINETIC_ENERGY_FIX, deposit_kinetic_energy_nonnegative
 from hydro.solver.remap.momentum import (
     advect_velocity_r,
     advect_velocity_z,
@@ -61,7 +61,7 @@ class Simulation:
     """A single-material Lagrange-remap run of `scene` on its fixed grid (CGS units)."""
 
     def __init__(self, scene: Scene, material: Material,
-                 kinetic_energy_fix: bool = L.KINETIC_ENERGY_FIX,
+                 kinetic_energy_fix: bool = KINETIC_ENERGY_FIX,
                  inflow: dict[str, InflowProfile] | None = None,
                  fractions: np.ndarray | None = None) -> None:
         """`fractions` (n_regions' materials, nz, nr): the scene's region volume fractions
@@ -140,7 +140,7 @@ class Simulation:
         """Artificial viscosity of the start state (`viscosity`), with its halo."""
         s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
         directional_viscosity(s.vel_r0, s.vel_z0, s.density0, s.soundspeed, s.viscosity,
-                              s.visc_r, s.visc_z, L.Q_QUADRATIC, L.Q_LINEAR, nr, nz)
+                              s.visc_r, s.visc_z, Q_QUADRATIC, Q_LINEAR, nr, nz)
         for q in (s.viscosity, s.visc_r, s.visc_z):
             bnd.halo_cells(q, nr, nz, bc)
 
@@ -248,12 +248,12 @@ class Simulation:
         if st.steps == 0:
             st.dt_first = dt
         else:
-            dt = min(dt, L.DT_RISE * st.dt_last)
-        if not dt >= L.DT_FLOOR_FRACTION * st.dt_first:
+            dt = min(dt, DT_RISE * st.dt_last)
+        if not dt >= DT_FLOOR_FRACTION * st.dt_first:
             k, j = np.unravel_index(int(np.argmin(s.cell_time)), s.cell_time.shape)
             raise SolverError(st.steps, st.time, (int(k), int(j)),
                               f"time step {dt:.3e} s below the floor "
-                              f"{L.DT_FLOOR_FRACTION:g} × first step {st.dt_first:.3e} s")
+                              f"{DT_FLOOR_FRACTION:g} × first step {st.dt_first:.3e} s")
         return min(dt, t_target - st.time), dt
 
     def _record(self, dt: float, dt_allowed: float) -> None:

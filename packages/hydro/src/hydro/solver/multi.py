@@ -37,12 +37,12 @@ from hydro.solver.cell_physics.tension import tension_cutoff, tension_limits
 from hydro.solver.driver import Simulation
 from hydro.solver.errors import SolverError
 from hydro.solver.grid import initial
-from hydro.solver.grid import layout as L
 from hydro.solver.grid.mixed_state import MaterialState, allocate_materials
 from hydro.solver.lagrange.lagrange_directional import accelerate_directional
 from hydro.solver.lagrange.mixed_lagrange import mix_cells, pdv_mixed
 from hydro.solver.mixed_checks import REASONS, first_bad_cell_mixed
 from hydro.solver.remap.interface import classify, reconstruct
+from hydro.solver.remap.kinetic_energy import KINETIC_ENERGY_FIX
 from hydro.solver.remap.mixed_remap import (
     deposit_kinetic_energy_mixed,
     material_fluxes_r,
@@ -61,7 +61,7 @@ from hydro.solver.remap.remap import sweep_volumes
 class MultiMaterialSimulation(Simulation):
     """A Lagrange-remap run of `scene` with every scene material (its order) and void."""
 
-    def __init__(self, scene: Scene, kinetic_energy_fix: bool = L.KINETIC_ENERGY_FIX,
+    def __init__(self, scene: Scene, kinetic_energy_fix: bool = KINETIC_ENERGY_FIX,
                  fractions: np.ndarray | None = None) -> None:
         """`fractions`: the scene's region volume fractions with void allowed
         (`initial.region_fractions`) where the caller has them, else computed here."""
@@ -176,11 +176,11 @@ class MultiMaterialSimulation(Simulation):
         update to the half step; the corrector over dt with the mean of both velocities,
         then α^{n+1} of the Lagrangian state (its P and c come from `_check` after the remap)."""
         s, ms, m, n = self.state, self.mat, self.mesh, self.n
-        work = (ms.owner, ms.change, ms.strain_r, ms.strain_z)
+        scratch = (ms.owner, ms.change, ms.strain_r, ms.strain_z)
         if predictor:
             pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
                       ms.ener0, ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r,
-                      s.visc_z, m.volume, m.area_r, m.area_z, m.dr, self.ref_density, *work,
+                      s.visc_z, m.volume, m.area_r, m.area_z, m.dr, self.ref_density, *scratch,
                       ms.frac1, ms.rho1, ms.ener1, n, m.nr, m.nz)
             if self.strength is not None:  # before the EoS: its work is in E_m
                 self.strength.predictor(s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
@@ -190,7 +190,7 @@ class MultiMaterialSimulation(Simulation):
             return
         pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0, ms.rho0, ms.ener0,
                   ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z, m.volume,
-                  m.area_r, m.area_z, m.dr, self.ref_density, *work, ms.frac1, ms.rho1,
+                  m.area_r, m.area_z, m.dr, self.ref_density, *scratch, ms.frac1, ms.rho1,
                   ms.ener1, n, m.nr, m.nz)
         if self.strength is not None:
             self.strength.corrector(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0,
@@ -276,8 +276,8 @@ class MultiMaterialSimulation(Simulation):
         if self.strength is not None:
             self.strength.remap(along_r, vol_flux, ms.frac1, ms.rho1, s.pre_vol, mf, m)
         material_update(ms.frac1, ms.rho1, ms.ener1, s.pre_vol, s.post_vol, vf, mf, ef, dk, dj,
-                        n, self.ref_density, ms.work_v, ms.work_m, ms.work_e, s.density1,
-                        s.energy1, nr, nz)
+                        n, self.ref_density, ms.vol_after, ms.mass_after, ms.energy_after,
+                        s.density1, s.energy1, nr, nz)
         if self.porosity is not None:
             self.porosity.after_sweep(ms, m)
         self._remap_velocities(mass_flux, n_along, halo_faces, node_masses, advect)

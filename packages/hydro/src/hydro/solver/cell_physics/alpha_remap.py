@@ -83,7 +83,7 @@ def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, frac, pre_vol, aflux, n
 
 
 @njit(cache=True, error_model="numpy")
-def alpha_mass(frac, rho, alpha, pre_vol, aflux, dk, dj, work, nr, nz):
+def alpha_mass(frac, rho, alpha, pre_vol, aflux, dk, dj, amass_after, nr, nz):
     """α-mass of one material in each interior cell after the sweep's fluxes (call before
     `mixed_remap.material_update` changes f and ρ). dj = 1 for an r-sweep, dk = 1 for z."""
     for i_k in range(nz):
@@ -91,16 +91,16 @@ def alpha_mass(frac, rho, alpha, pre_vol, aflux, dk, dj, work, nr, nz):
         for i_j in range(nr):
             j = NG + i_j
             held = alpha[k, j] * frac[k, j] * rho[k, j] * pre_vol[k, j]
-            work[k, j] = held + aflux[k, j] - aflux[k + dk, j + dj]
+            amass_after[k, j] = held + aflux[k, j] - aflux[k + dk, j + dj]
 
 
 @njit(cache=True, error_model="numpy")
-def alpha_from_mass(work, mass, alpha0, alpha, nr, nz):
+def alpha_from_mass(amass_after, mass, alpha0, alpha, nr, nz):
     """α = α-mass / mass, clipped to [1, α0]; α0 where the material's mass is zero."""
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
             m = mass[k, j]
-            a = work[k, j] / m if m > 0.0 else alpha0
+            a = amass_after[k, j] / m if m > 0.0 else alpha0
             alpha[k, j] = min(max(a, 1.0), alpha0)

@@ -4,7 +4,7 @@
 distension α0 exceeds 1, or None when there are none — the step then calls none of this (a
 scene without porosity pays nothing), as `strength.build_strength` does for strength. The
 distension α of each material lives in the per-material state (`MaterialState.alpha0/1`,
-with its α-mass work arrays); the kernels are in `porous_update` (α with the pressure, the
+with its α-mass scratch arrays); the kernels are in `porous_update` (α with the pressure, the
 fixed-α EoS) and `alpha_remap` (α with its material through the remap).
 
 Hooks, in the order the step calls them: `start` (P^n of the start state), `update` (the
@@ -80,12 +80,12 @@ class Porosity:
             alpha_fluxes(vol_flux, vf[i], mf[i], ms.alpha1[i], ms.rho1[i], ms.frac1[i],
                          pre_vol, af[i], mesh.nr, mesh.nz, slope)
             alpha_mass(ms.frac1[i], ms.rho1[i], ms.alpha1[i], pre_vol, af[i], dk, dj,
-                       ms.work_a[i], mesh.nr, mesh.nz)
+                       ms.amass_after[i], mesh.nr, mesh.nz)
 
     def after_sweep(self, ms: MaterialState, mesh: Mesh) -> None:
         """α from its α-mass and the material's mass after a sweep."""
         for i in self.mat:
-            alpha_from_mass(ms.work_a[i], ms.work_m[i], self.alpha_ref[i], ms.alpha1[i],
+            alpha_from_mass(ms.amass_after[i], ms.mass_after[i], self.alpha_ref[i], ms.alpha1[i],
                             mesh.nr, mesh.nz)
 
 

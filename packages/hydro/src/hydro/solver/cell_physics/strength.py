@@ -9,7 +9,7 @@ without strength pays nothing). Arrays (float64, cell layout of `hydro.solver.gr
   zero where the material is absent;
 * ``cell`` (N_STRESS, cells): the cell deviator Σ f_m s_m that pushes the nodes;
 * ``rate`` (N_RATE, cells): the strain rates and spin of the current predictor or corrector;
-* ``work`` (N_STRESS + 2, cells): work space of the remap.
+* ``remap_scratch`` (N_STRESS + 2, cells): scratch space of the remap.
 
 The kernels are in `strength_kernels` (Lagrangian step) and `strength_remap`.
 """
@@ -40,7 +40,7 @@ class Strength:
     stress1: np.ndarray
     cell: np.ndarray
     rate: np.ndarray
-    work: np.ndarray
+    remap_scratch: np.ndarray
 
     # ---- Lagrangian step --------------------------------------------------------------------
     def predictor(self, vel_r0, vel_z0, dt_half, frac0, rho0, ener1, mesh: Mesh, bc) -> None:
@@ -87,7 +87,7 @@ class Strength:
         `mixed_remap.material_update` (it needs the pre-sweep f_m, ρ_m)."""
         dk, dj = (0, 1) if along_r else (1, 0)
         remap_stress(vol_flux, frac1, rho1, pre_vol, mflux, self.mat, dk, dj, self.stress1,
-                     self.work, self.yield_strength, mesh.nr, mesh.nz)
+                     self.remap_scratch, self.yield_strength, mesh.nr, mesh.nz)
 
     def swap(self) -> None:
         """Exchange the time levels."""
@@ -131,7 +131,7 @@ def build_strength(materials: list[Material], mesh: Mesh) -> Strength | None:
     ns = len(mat)
     arrays = zeros({"stress0": (ns, sk.N_STRESS, ncz, ncr), "stress1": (ns, sk.N_STRESS, ncz, ncr),
                     "cell": (sk.N_STRESS, ncz, ncr), "rate": (sk.N_RATE, ncz, ncr),
-                    "work": (sk.N_STRESS + 2, ncz, ncr)})
+                    "remap_scratch": (sk.N_STRESS + 2, ncz, ncr)})
     return Strength(mat=np.array(mat, dtype=np.int64),
                     shear=np.array([p[ML.VM_SHEAR_MODULUS] for p in params]),
                     yield_strength=np.array([p[ML.VM_YIELD] for p in params]), **arrays)

@@ -53,25 +53,25 @@ def _component(vol_flux, mf, s, pre, inv, dk, dj, out, nr, nz):
 
 
 @njit(cache=True, error_model="numpy")
-def remap_stress(vol_flux, frac, rho, pre_vol, mflux, mat, dk, dj, stress, work, yield_strength,
+def remap_stress(vol_flux, frac, rho, pre_vol, mflux, mat, dk, dj, stress, scratch, yield_strength,
                  nr, nz):
     """Every strength material's deviator after one sweep (interior cells; call before
     `material_update` changes `frac`, `rho`). Face (k, j) is the low face of cell (k, j),
-    (k + dk, j + dj) its high face (dj = 1: r-sweep, dk = 1: z-sweep); `work`
-    (N_STRESS + 2, cells) is work space; ghosts of `stress` must be filled."""
-    pre, inv = work[N_STRESS], work[N_STRESS + 1]
+    (k + dk, j + dj) its high face (dj = 1: r-sweep, dk = 1: z-sweep); `scratch`
+    (N_STRESS + 2, cells) is scratch space; ghosts of `stress` must be filled."""
+    pre, inv = scratch[N_STRESS], scratch[N_STRESS + 1]
     for i in range(mat.shape[0]):
         m = mat[i]
         s = stress[i]
         _masses(frac[m], rho[m], pre_vol, mflux[m], dk, dj, pre, inv, nr, nz)
         for c in range(N_STRESS):
-            _component(vol_flux, mflux[m], s[c], pre, inv, dk, dj, work[c], nr, nz)
+            _component(vol_flux, mflux[m], s[c], pre, inv, dk, dj, scratch[c], nr, nz)
         for i_k in range(nz):
             k = NG + i_k
             for i_j in range(nr):
                 j = NG + i_j
-                t_rr, t_zz = work[S_RR, k, j], work[S_ZZ, k, j]
-                t_tt, t_rz = work[S_TT, k, j], work[S_RZ, k, j]
+                t_rr, t_zz = scratch[S_RR, k, j], scratch[S_ZZ, k, j]
+                t_tt, t_rz = scratch[S_TT, k, j], scratch[S_RZ, k, j]
                 scale = return_factor(t_rr, t_zz, t_tt, t_rz, yield_strength[i])
                 s[S_RR, k, j], s[S_ZZ, k, j] = scale * t_rr, scale * t_zz
                 s[S_TT, k, j], s[S_RZ, k, j] = scale * t_tt, scale * t_rz

@@ -1,4 +1,4 @@
-"""Index constants and numerical coefficients of the solver: the one place that fixes them.
+"""Index constants of the solver's arrays, sides and geometry: the one place that fixes them.
 
 Array layout (all float64, C-contiguous, row index k along z, column index j along r):
 
@@ -10,6 +10,11 @@ Array layout (all float64, C-contiguous, row index k along z, column index j alo
 
 Kernels loop over a zero-based counter and add the offset (``for i_j in range(nr): j = NG +
 i_j``): written as ``range(NG, NG + nr)`` the same loops do not vectorise and run ~5× slower.
+
+The coefficients of the physics live with it: the viscosity's `Q_QUADRATIC`, `Q_LINEAR` in
+`lagrange.viscosity`, the time step's `DT_RISE`, `DT_FLOOR_FRACTION` in `lagrange.timestep`,
+`KINETIC_ENERGY_FIX` in `remap.kinetic_energy`. Only `TINY`, the guard that every kernel
+family divides by, stays here.
 """
 
 from typing import Final
@@ -33,23 +38,6 @@ Z_MAX: Final = 3
 PLANAR: Final = 0
 CYLINDRICAL: Final = 1
 
-# ---- artificial viscosity (per direction d, only in compression Δu_d < 0) --------------------
-#   q_d = (1 − ψ_d) ρ (Q_QUADRATIC Δu_d² + Q_LINEAR c |Δu_d|)
-# Δu_d is the jump of the normal velocity across the cell, ψ_d Christensen's (1990) limiter
-# built from the neighbouring jumps (ψ → 1 in smooth flow, 0 at a shock). Q_QUADRATIC = 2 is
-# the von Neumann–Richtmyer/Wilkins value CloverLeaf uses; the linear term damps the
-# post-shock ringing the quadratic term alone leaves.
-Q_QUADRATIC: Final = 2.0
-Q_LINEAR: Final = 0.5
-
-# ---- remap ----------------------------------------------------------------------------------
-#: Return the kinetic energy the momentum remap destroys to the cells as heat (DeBar 1974).
-KINETIC_ENERGY_FIX: Final = True
-
-# ---- time step ----------------------------------------------------------------------------
-#: Largest ratio of one step to the previous one (lets the first steps settle).
-DT_RISE: Final = 1.5
-#: A step shorter than DT_FLOOR_FRACTION × the first step stops the run (collapsed time step).
-DT_FLOOR_FRACTION: Final = 1.0e-9
+# ---- numerical guard ------------------------------------------------------------------------
 #: Smallest positive number the kernels divide by in place of zero.
 TINY: Final = 1.0e-300

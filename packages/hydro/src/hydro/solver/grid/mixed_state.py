@@ -16,12 +16,12 @@ or material axis):
   (erg) of each material through the faces in one sweep;
 * ``change``, ``strain_r``, ``strain_z`` (cells): the Lagrangian volume change of each cell and
   its uniaxial parts (`mixed_lagrange.pdv_mixed`);
-* ``work_v``, ``work_m``, ``work_e`` (n, cells): each material's volume, mass and energy after a
-  sweep's fluxes (`mixed_remap.material_update`);
+* ``vol_after``, ``mass_after``, ``energy_after`` (n, cells): each material's volume, mass and
+  energy after a sweep's fluxes (`mixed_remap.material_update`);
 * ``alpha0/1`` (n, …): distension α_m of each material (α0 of a porous material where it is
   absent, 1 for a material without porosity; only porous materials' arrays change,
   `porous_update`); ``pres_old`` (n, …): P_m at the start of the step, from which the P–α
-  update integrates; ``aflux_r``, ``aflux_z`` (n, faces), ``work_a`` (n, cells): α-mass (g)
+  update integrates; ``aflux_r``, ``aflux_z`` (n, faces), ``amass_after`` (n, cells): α-mass (g)
   through the faces and in the cells in one sweep (`alpha_remap`).
 
 The bulk arrays of `State` hold the mixture: ρ = Σ f_m ρ_m, E = Σ f_m ρ_m E_m / ρ, P = Σ f_m P_m,
@@ -66,15 +66,15 @@ class MaterialState:
     change: np.ndarray
     strain_r: np.ndarray
     strain_z: np.ndarray
-    work_v: np.ndarray
-    work_m: np.ndarray
-    work_e: np.ndarray
+    vol_after: np.ndarray
+    mass_after: np.ndarray
+    energy_after: np.ndarray
     alpha0: np.ndarray
     alpha1: np.ndarray
     pres_old: np.ndarray
     aflux_r: np.ndarray
     aflux_z: np.ndarray
-    work_a: np.ndarray
+    amass_after: np.ndarray
 
     @property
     def void(self) -> int:
@@ -101,8 +101,8 @@ def allocate_materials(mesh: Mesh, n: int) -> MaterialState:
         "mflux_r": (n, ncz, ncr + 1), "eflux_r": (n, ncz, ncr + 1),
         "vflux_z": (n, ncz + 1, ncr), "mflux_z": (n, ncz + 1, ncr),
         "eflux_z": (n, ncz + 1, ncr), "change": (ncz, ncr), "strain_r": (ncz, ncr),
-        "strain_z": (ncz, ncr), "work_v": cells, "work_m": cells,
-        "work_e": cells, "alpha0": cells, "alpha1": cells, "pres_old": cells,
-        "aflux_r": (n, ncz, ncr + 1), "aflux_z": (n, ncz + 1, ncr), "work_a": cells,
+        "strain_z": (ncz, ncr), "vol_after": cells, "mass_after": cells,
+        "energy_after": cells, "alpha0": cells, "alpha1": cells, "pres_old": cells,
+        "aflux_r": (n, ncz, ncr + 1), "aflux_z": (n, ncz + 1, ncr), "amass_after": cells,
     }
     return MaterialState(n=n, owner=np.zeros((ncz, ncr), dtype=np.int64), **zeros(shapes))

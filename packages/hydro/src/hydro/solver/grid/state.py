@@ -1,4 +1,4 @@
-"""The solver state: named arrays of one time level, plus the work arrays of one step.
+"""The solver state: named arrays of one time level, plus the scratch arrays of one step.
 
 Single-material for now. The multi-material extension (docs/solver.md) adds, per cell and per
 material m, arrays shaped ``(n_materials, nz + 2 NG, nr + 2 NG)``: volume fraction, density,

@@ -171,7 +171,7 @@ def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, strain_r, strai
 def _mixed_cell(frac0, rho0, ener0, mat_p, mat_c, pressure, visc_work, v0, change,
                 ref_density, frac1, rho1, ener1, n, k, j, dv):
     """The closure of the module doc in one mixed (or all-void) cell; `visc_work` (erg) is
-    q_r ΔV_r' + q_z ΔV_z, `dv` (n) work space."""
+    q_r ΔV_r' + q_z ΔV_z, `dv` (n) scratch space."""
     v_lag = v0 + change
     f_void = frac0[n, k, j]
     dv_void = _void_change(change, f_void, v0)
@@ -223,7 +223,7 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
     cell that one material fills (`owner`, `interface.classify`) takes the single-material
     update, in per-material passes. The artificial viscosity is the uniaxial q_r, q_z of
     `lagrange_directional` (its work q_r ΔV_r' + q_z ΔV_z heats the materials of a mixed cell by
-    volume share); `change`, `strain_r`, `strain_z` (cells) are work arrays.
+    volume share); `change`, `strain_r`, `strain_z` (cells) are scratch arrays.
     """
     _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, change,
              strain_r, strain_z, nr, nz)

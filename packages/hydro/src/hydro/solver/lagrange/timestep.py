@@ -7,16 +7,22 @@ cross a cell in a step, whatever the flow speed; the remap must not sweep more t
 |u| Δt < Δ. The time step is the CFL number times the shorter of Δ/c_q and Δ/|u| in each
 direction.
 
-The kernel writes each interior cell's time into a work array; the driver takes its minimum
+The kernel writes each interior cell's time into a scratch array; the driver takes its minimum
 (and, if the step collapses, the cell that set it) with NumPy. Split this way the loop
 vectorises; a running minimum with the cell index does not.
 """
 
 import math
+from typing import Final
 
 from numba import njit
 
 from hydro.solver.grid.layout import NG, TINY
+
+#: Largest ratio of one step to the previous one (lets the first steps settle).
+DT_RISE: Final = 1.5
+#: A step shorter than DT_FLOOR_FRACTION × the first step stops the run (collapsed time step).
+DT_FLOOR_FRACTION: Final = 1.0e-9
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -16,14 +16,25 @@ the floor the limiter is scale-invariant: in an elastic precursor's foot, where 
 to round-off, ψ picked 0 or 1 from the last bits cell by cell and the foot amplified round-off
 by ~1.3 per step (docs/solver.md "Continuity"). Where |Δu| ≫ δ (1e-10 of the sound speed,
 ~1e-4 cm/s in a metal) the ratio is the unregularised one to (δ/Δu)² (≤ 1e-12 for a jump of
-1e-4 c). Coefficients: `layout.Q_QUADRATIC`, `layout.Q_LINEAR`. `viscosity` gives q = q_r +
+1e-4 c). Coefficients: `Q_QUADRATIC`, `Q_LINEAR` (below). `viscosity` gives q = q_r +
 q_z (dyne/cm²), used as a scalar pressure by `lagrange`; `directional_viscosity` also keeps q_r
 and q_z apart, for the uniaxial stresses of `lagrange_directional`.
 """
 
+from typing import Final
+
 from numba import njit
 
 from hydro.solver.grid.layout import NG
+
+# ---- artificial viscosity (per direction d, only in compression Δu_d < 0) --------------------
+#   q_d = (1 − ψ_d) ρ (Q_QUADRATIC Δu_d² + Q_LINEAR c |Δu_d|)
+# Δu_d is the jump of the normal velocity across the cell, ψ_d Christensen's (1990) limiter
+# built from the neighbouring jumps (ψ → 1 in smooth flow, 0 at a shock). Q_QUADRATIC = 2 is
+# the von Neumann–Richtmyer/Wilkins value CloverLeaf uses; the linear term damps the
+# post-shock ringing the quadratic term alone leaves.
+Q_QUADRATIC: Final = 2.0
+Q_LINEAR: Final = 0.5
 
 #: δ / c of the limiter's ratios (module doc): far above the round-off of a jump (1e-16 of the
 #: largest velocity, i.e. ≤ 1e-10 of c for flows below 1e6 c), far below any resolved jump.

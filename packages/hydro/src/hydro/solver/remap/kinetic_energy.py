@@ -14,10 +14,15 @@ undeposited: there is nothing to take it from (a round-off amount in a cold unif
 underflowing foot of a shock in a solid at rest, where share / heat would overflow).
 """
 
+from typing import Final
+
 import numpy as np
 from numba import njit
 
 from hydro.solver.grid.layout import NG, TINY
+
+#: Return the kinetic energy the momentum remap destroys to the cells as heat (DeBar 1974).
+KINETIC_ENERGY_FIX: Final = True
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -316,7 +316,7 @@ def material_update(frac, rho, ener, pre_vol, post_vol, vflux, mflux, eflux, dk,
     """f, ρ_m, E_m and the cell ρ, E of the interior cells after a sweep's material fluxes.
 
     Face (k, j) is the low face of cell (k, j), (k + dk, j + dj) its high face: dj = 1 for an
-    r-sweep, dk = 1 for a z-sweep. `wv`, `wm`, `we` (n, cells) are work arrays. The material
+    r-sweep, dk = 1 for a z-sweep. `wv`, `wm`, `we` (n, cells) are scratch arrays. The material
     volumes never sum above the cell's (the void's share of each flux is within what the
     donor's void holds), so the void fraction 1 − Σ f_m is ≥ 0 up to round-off (clamped).
     """
@@ -343,11 +343,11 @@ def material_update(frac, rho, ener, pre_vol, post_vol, vflux, mflux, eflux, dk,
 
 
 @njit(cache=True, error_model="numpy")
-def deposit_kinetic_energy_mixed(ke_lost, density, post_vol, frac, ener, n, node_work, energy,
+def deposit_kinetic_energy_mixed(ke_lost, density, post_vol, frac, ener, n, node_heat, energy,
                                  nr, nz):
     """DeBar's correction with void: each node's lost kinetic energy (erg) heats its cells in
     proportion to their mass (void cells get none), the same specific amount for every
-    material of a cell (erg/g added to E_m and to the cell E). `node_work` (nodes) is a work
+    material of a cell (erg/g added to E_m and to the cell E). `node_heat` (nodes) is a scratch
     array: the lost energy per gram of the mass around each node."""
     for i_k in range(nz + 1):
         k = NG + i_k
@@ -356,13 +356,13 @@ def deposit_kinetic_energy_mixed(ke_lost, density, post_vol, frac, ener, n, node
             around = (density[k - 1, j - 1] * post_vol[k - 1, j - 1]
                       + density[k - 1, j] * post_vol[k - 1, j]
                       + density[k, j - 1] * post_vol[k, j - 1] + density[k, j] * post_vol[k, j])
-            node_work[k, j] = ke_lost[k, j] / around if around > 0.0 else 0.0
+            node_heat[k, j] = ke_lost[k, j] / around if around > 0.0 else 0.0
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
-            de = (node_work[k, j] + node_work[k, j + 1] + node_work[k + 1, j]
-                  + node_work[k + 1, j + 1])
+            de = (node_heat[k, j] + node_heat[k, j + 1] + node_heat[k + 1, j]
+                  + node_heat[k + 1, j + 1])
             energy[k, j] += de
             for m in range(n):
                 ener[m, k, j] += de if frac[m, k, j] > 0.0 else 0.0
