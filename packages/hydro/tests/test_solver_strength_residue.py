@@ -16,10 +16,10 @@ import pytest
 
 from hydro.scene import load_scene
 from hydro.scenes.flyer_plate import overrides
-from hydro.solver import strength_kernels as sk
-from hydro.solver.layout import NG
-from hydro.solver.select import build_simulation
-from hydro.solver.strength_remap import remap_stress
+from hydro.solver.build import build_simulation
+from hydro.solver.cell_physics import strength_kernels as sk
+from hydro.solver.cell_physics.strength_remap import remap_stress
+from hydro.solver.grid.layout import NG
 
 needs_jit = pytest.mark.skipif(numba.config.DISABLE_JIT, reason="solver run: too slow without JIT")
 
@@ -47,8 +47,8 @@ def _one_sweep(incoming_mass: float) -> np.ndarray:
     mflux[0, k, j + 1] = incoming_mass
     stress = np.zeros((1, sk.N_STRESS, *shape))
     stress[0, :, k, j] = DONOR_STRESS
-    work = np.zeros((sk.N_STRESS + 2, *shape))
-    remap_stress(vol_flux, frac, rho, pre_vol, mflux, np.array([0]), 0, 1, stress, work,
+    scratch = np.zeros((sk.N_STRESS + 2, *shape))
+    remap_stress(vol_flux, frac, rho, pre_vol, mflux, np.array([0]), 0, 1, stress, scratch,
                  np.array([YIELD]), nr, nz)
     return stress[0, :, k, j:j + 3]
 
