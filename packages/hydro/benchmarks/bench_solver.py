@@ -31,7 +31,7 @@ MULTI_AIM = 1.0e7  # the aim for the multi-material path
 
 _SETUP = f"""
 from hydro import load_scene
-from hydro.solver import Simulation
+from hydro.solver import SingleMaterialSimulation
 def tube(geometry):
     boundaries = {{"r_min": "axis"}} if geometry == "cylindrical" else {{}}
     over = {{"grid.nr": {NR}, "grid.nz": {NZ}, "grid.r": [0.0, 1.6], "grid.z": [0.0, 12.2],
@@ -40,7 +40,7 @@ def tube(geometry):
             "regions.low.z": [6.1, 12.2], "time.end": 1.0e3, "time.outputs": [1.0e3],
             **{{f"boundaries.{{k}}": v for k, v in boundaries.items()}}}}
     scene = load_scene("sod_z", over)
-    return Simulation(scene, scene.materials["gas"])
+    return SingleMaterialSimulation(scene, scene.materials["gas"])
 def tube_three_materials():
     from hydro.solver.multi import MultiMaterialSimulation
     over = {{"grid.nr": {NR}, "grid.nz": {NZ}, "grid.r": [0.0, 1.6], "grid.z": [0.0, 12.2],

@@ -7,7 +7,9 @@ inside each model's range,
   (∂E/∂V)_T = T (∂P/∂T)_V − P, V = 1/ρ, i.e. −ρ² E_ρ|_T = T P_E E_T − P (finite differences);
 * the sound speed is the isentropic derivative: c² = P_ρ + P P_E/ρ² against a central
   difference of P along dE = P dρ/ρ²;
-* round trips: E(ρ, T(ρ, E)) = E and E(ρ, P(ρ, E)) = E.
+* round trips: E(ρ, T(ρ, E)) = E and E(ρ, P(ρ, E)) = E;
+* the point functions of `hydro.materials.eos.POINT_FUNCTIONS`, registered under the model's
+  id, reached through the one dispatch.
 
 Every model kind (each EoS, the P–α porosity, the von Mises strength) in a step: a one-
 dimensional problem of that model responds linearly to a 1e-9 relative change of one of its
@@ -95,6 +97,32 @@ def test_temperature_and_pressure_invert_to_the_energy(name):
                                         - e) / scale, 1e-9)
     np.testing.assert_array_less(np.abs(eos.energy_from_pressure(rho, eos.pressure(rho, e))
                                         - e) / scale, 1e-9)
+
+
+@pytest.mark.parametrize("name", list(MODELS))
+def test_every_model_provides_the_point_functions_the_dispatch_calls(name):
+    """The model's id is registered with every function of `eos.POINT_FUNCTIONS`; the one
+    dispatch returns the model's own values; (P, c²) together equal P and c² alone (the same
+    arithmetic, so to round-off)."""
+    from hydro.materials import eos as dispatch
+
+    model, rho, t = _states(MODELS[name])
+    own = dispatch.MODELS[model.model_id]
+    missing = [f for f in dispatch.POINT_FUNCTIONS if not hasattr(own, f)]
+    assert not missing, (name, missing)
+    params = model.pack()
+    e = model.energy_from_temperature(rho, t)
+    for r, x in zip(rho[:5], e[:5], strict=True):
+        for f in ("pressure", "sound_speed_squared", "temperature"):
+            assert getattr(dispatch, f)(model.model_id, params, r, x) == \
+                getattr(own, f)(params, r, x), (name, f)
+        p, c2 = dispatch.pressure_sound_speed_squared(model.model_id, params, r, x)
+        assert p == pytest.approx(dispatch.pressure(model.model_id, params, r, x), rel=1e-14)
+        assert c2 == pytest.approx(dispatch.sound_speed_squared(model.model_id, params, r, x),
+                                   rel=1e-12)
+        derivatives = dispatch.pressure_derivatives(model.model_id, params, r, x)
+        assert derivatives[0] == pytest.approx(p, rel=1e-14)
+    assert np.isnan(dispatch.pressure(-1, params, 1.0, 1.0))  # an unknown id: NaN
 
 
 def _shock_tube(eos: dict) -> dict:

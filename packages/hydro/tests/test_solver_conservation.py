@@ -9,7 +9,7 @@ import pytest
 
 from hydro import load_scene, run
 from hydro.scene import scene_from_document
-from hydro.solver import Simulation
+from hydro.solver import SingleMaterialSimulation
 from hydro.solver.diagnostics import INTERNAL_ENERGY, KINETIC_ENERGY
 
 GAS = {"gas": {"eos": {"model": "ideal_gas", "gamma": 1.4, "cv": 1.0}}}
@@ -58,7 +58,7 @@ def test_total_energy_is_conserved_with_the_kinetic_energy_fix():
 
 def test_without_the_fix_the_remap_loses_kinetic_energy_within_one_percent():
     scene = load_scene("sod_z")
-    sim = Simulation(scene, scene.materials["gas"], kinetic_energy_fix=False)
+    sim = SingleMaterialSimulation(scene, scene.materials["gas"], kinetic_energy_fix=False)
     sim.advance_to(0.2)
     totals = sim.totals()
     drift = (totals[INTERNAL_ENERGY] + totals[KINETIC_ENERGY]) / SOD_ENERGY - 1.0

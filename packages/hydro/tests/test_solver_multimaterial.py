@@ -25,7 +25,7 @@ from hydro.exact.riemann_eos import EosCallables, MaterialState, eos_riemann
 from hydro.materials import impedance_match
 from hydro.scene import scene_from_document
 from hydro.scenes import builtin_scene_text
-from hydro.solver import Simulation
+from hydro.solver import SingleMaterialSimulation
 from hydro.solver import diagnostics as diag
 from hydro.solver.build import build_simulation
 from hydro.solver.multi import MultiMaterialSimulation
@@ -190,7 +190,7 @@ def test_output_has_per_material_fields_summing_to_the_density_and_names_the_mac
 def test_a_single_material_scene_without_void_runs_no_interface_code():
     scene = load_scene("sod_z", {"grid.nz": 20, "grid.r": [0.0, 0.05]})
     sim = build_simulation(scene)
-    assert type(sim) is Simulation  # the class with no interface kernels in its step
+    assert type(sim) is SingleMaterialSimulation  # the class with no interface kernels in its step
     ds = run(scene)
     assert "single material" in ds.attrs["physics"]
     assert "PLIC" not in ds.attrs["physics"]

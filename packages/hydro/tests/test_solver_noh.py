@@ -18,7 +18,7 @@ from hydro.exact import PrimitiveState, ideal_gas_riemann
 from hydro.exact.norms import error_norms
 from hydro.scene import scene_from_document
 from hydro.scenes.noh_cylindrical import exact_solution
-from hydro.solver import Simulation
+from hydro.solver import SingleMaterialSimulation
 from hydro.solver.diagnostics import INTERNAL_ENERGY, KINETIC_ENERGY, MASS
 
 T_END = 0.6
@@ -34,7 +34,7 @@ def _noh(nr: int):
 
 
 def _initial(scene) -> np.ndarray:
-    return Simulation(scene, scene.materials["gas"]).totals()
+    return SingleMaterialSimulation(scene, scene.materials["gas"]).totals()
 
 
 @pytest.fixture(scope="module")
@@ -110,7 +110,7 @@ def test_inflow_feeds_the_exact_time_dependent_pre_shock_state():
     exact = 1.0 + T_END / r[outside]
     errors = {}
     for name, profiles in (("exact", None), ("constant", {})):
-        sim = Simulation(scene, scene.materials["gas"], inflow=profiles)
+        sim = SingleMaterialSimulation(scene, scene.materials["gas"], inflow=profiles)
         sim.advance_to(T_END)
         errors[name] = np.max(np.abs(sim.fields()["density"][0, outside] / exact - 1.0))
     assert errors["exact"] < 0.01

@@ -129,11 +129,11 @@ def test_unloading_recovers_alpha_only_along_the_elastic_branch():
 
 
 def test_update_kernel_agrees_with_the_point_update_including_its_shortcuts():
-    """`porous_update_present` against `porosity.update` cell by cell: a crushing state, an
+    """`porous_state_update` against `porosity.update` cell by cell: a crushing state, an
     elastic one below the crush curve, a fully compacted one (the α = 1 shortcut) and an
     unshocked one in round-off tension at α0 (the tension shortcut, from (0, α0))."""
     from hydro.materials import porosity as pa
-    from hydro.solver.cell_physics.porous_update import porous_update_present
+    from hydro.solver.cell_physics.porous_update import porous_state_update
 
     material = load_scene("porous_piston").materials["aluminum"]
     eid, ep, pp = material.eos_id, material.eos_params, material.porosity_params
@@ -154,7 +154,7 @@ def test_update_kernel_agrees_with_the_point_update_including_its_shortcuts():
     rho, ener, a_old, p_old = (field(c) for c in range(4))
     frac = np.ones(shape)
     alpha, p, c = np.zeros(shape), np.zeros(shape), np.zeros(shape)
-    porous_update_present(eid, ep, pp, frac, rho, ener, a_old, p_old, alpha, p, c,
+    porous_state_update(eid, ep, pp, frac, rho, ener, a_old, p_old, alpha, p, c,
                           len(states), 1)
     for i, (r, e, ao, po) in enumerate(states):
         ref_a, ref_p = pa.update(eid, ep, pp, r, e, ao, max(po, 0.0) if ao >= a0 else po)
@@ -170,7 +170,7 @@ def test_a_scene_without_porosity_calls_no_porosity_kernel(monkeypatch):
     def forbidden(*args):
         raise AssertionError("a P–α kernel ran in a scene without porosity")
 
-    for name in ("porous_update_present", "porous_eos_present", "alpha_fluxes_r",
+    for name in ("porous_state_update", "porous_eos", "alpha_fluxes_r",
                  "alpha_fluxes_z", "alpha_mass", "alpha_from_mass"):
         monkeypatch.setattr(porosity_step, name, forbidden)
     scene = load_scene("impact_steel_aluminium", {"grid.nz": 60})

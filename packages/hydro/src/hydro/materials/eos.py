@@ -2,13 +2,18 @@
 
 `model_id` is one of `layout.IDEAL_GAS`, `layout.STIFFENED_GAS`, `layout.MIE_GRUNEISEN`,
 `layout.TABULATED`; `params` the model's packed float64 array (`layout.EOS_NPARAM` long, from
-`pack()`; a table's is longer). The table's functions (`tabulated`) are called, not inlined,
-and only a table's id reaches them: a scene without a table never runs them.
+`pack()`; a table's is longer). Every model provides the same point functions under the same
+names (`MODELS`), and one dispatch, `_dispatch`, builds each function of this module from
+them: adding a model is one entry in `MODELS` and one branch in `_dispatch`. The table's
+functions (`tabulated`) are called, not inlined, and only a table's id reaches them: a scene
+without a table never runs them.
 Units: ρ g/cm³, E specific internal energy erg/g, P dyne/cm², T eV, c² cm²/s².
 An unknown model id returns NaN (kernels cannot raise); the parameter classes never produce one.
 
 The `*_array` functions broadcast NumPy arrays through the same point functions (tests, plots).
 """
+
+from types import SimpleNamespace
 
 import numpy as np
 from numba import njit
@@ -18,143 +23,91 @@ from hydro.materials import mie_gruneisen as mg
 from hydro.materials import tabulated as tab
 from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS, TABULATED
 
-
-@njit(cache=True, inline="always")
-def pressure(model_id, params, rho, e):
-    """P(ρ, E), dyne/cm²."""
-    if model_id == MIE_GRUNEISEN:
-        return mg.pressure(params, rho, e)
-    if model_id == IDEAL_GAS:
-        return gases.ideal_pressure(params, rho, e)
-    if model_id == STIFFENED_GAS:
-        return gases.stiffened_pressure(params, rho, e)
-    if model_id == TABULATED:
-        return tab.pressure(params, rho, e)
-    return np.nan
+#: The point functions every EoS model provides, each `(params, rho, x)` with x = E (erg/g),
+#: except T (eV) for `energy_from_temperature` and P (dyne/cm²) for `energy_from_pressure`.
+#: `pressure_sound_speed_squared` is (P, c²) in one evaluation, the solver's cell update.
+POINT_FUNCTIONS = ("pressure", "sound_speed_squared", "pressure_derivatives",
+                   "pressure_sound_speed_squared", "temperature", "energy_from_temperature",
+                   "energy_from_pressure")
 
 
-@njit(cache=True, inline="always")
-def sound_speed_squared(model_id, params, rho, e):
-    """c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ, cm²/s² (may be ≤ 0 in strong tension; not clamped)."""
-    if model_id == MIE_GRUNEISEN:
-        return mg.sound_speed_squared(params, rho, e)
-    if model_id == IDEAL_GAS:
-        return gases.ideal_sound_speed_squared(params, rho, e)
-    if model_id == STIFFENED_GAS:
-        return gases.stiffened_sound_speed_squared(params, rho, e)
-    if model_id == TABULATED:
-        return tab.sound_speed_squared(params, rho, e)
-    return np.nan
+def _gas(prefix: str) -> SimpleNamespace:
+    return SimpleNamespace(**{name: getattr(gases, f"{prefix}_{name}")
+                              for name in POINT_FUNCTIONS})
 
 
-@njit(cache=True, inline="always")
-def pressure_derivatives(model_id, params, rho, e):
-    """(P, ∂P/∂ρ|_E, ∂P/∂E|_ρ): dyne/cm², cm²/s², g/cm³ (c² = ∂P/∂ρ + P/ρ² ∂P/∂E)."""
-    if model_id == MIE_GRUNEISEN:
-        return mg.pressure_derivatives(params, rho, e)
-    if model_id == IDEAL_GAS:
-        return gases.ideal_pressure_derivatives(params, rho, e)
-    if model_id == STIFFENED_GAS:
-        return gases.stiffened_pressure_derivatives(params, rho, e)
-    if model_id == TABULATED:
-        return tab.pressure_derivatives(params, rho, e)
-    return np.nan, np.nan, np.nan
+#: Each model id's point functions (module or namespace with the names of `POINT_FUNCTIONS`).
+MODELS = {
+    MIE_GRUNEISEN: mg,
+    IDEAL_GAS: _gas("ideal"),
+    STIFFENED_GAS: _gas("stiffened"),
+    TABULATED: tab,
+}
 
 
-@njit(cache=True, inline="always")
-def temperature(model_id, params, rho, e):
-    """T(ρ, E), eV."""
-    if model_id == MIE_GRUNEISEN:
-        return mg.temperature(params, rho, e)
-    if model_id == IDEAL_GAS:
-        return gases.ideal_temperature(params, rho, e)
-    if model_id == STIFFENED_GAS:
-        return gases.stiffened_temperature(params, rho, e)
-    if model_id == TABULATED:
-        return tab.temperature(params, rho, e)
-    return np.nan
+def _dispatch(name: str, unknown):
+    """The point function `name(model_id, params, rho, x)`: the model's own, chosen by id in
+    the order of the most used first; `unknown` (NaN, or a tuple of NaN) for any other id."""
+    mie, ideal, stiffened, table = (getattr(MODELS[i], name) for i in
+                                    (MIE_GRUNEISEN, IDEAL_GAS, STIFFENED_GAS, TABULATED))
+
+    @njit(cache=True, inline="always")
+    def point(model_id, params, rho, x):
+        if model_id == MIE_GRUNEISEN:
+            return mie(params, rho, x)
+        if model_id == IDEAL_GAS:
+            return ideal(params, rho, x)
+        if model_id == STIFFENED_GAS:
+            return stiffened(params, rho, x)
+        if model_id == TABULATED:
+            return table(params, rho, x)
+        return unknown
+
+    return point
 
 
-@njit(cache=True, inline="always")
-def energy_from_temperature(model_id, params, rho, t):
-    """E(ρ, T), erg/g."""
-    if model_id == MIE_GRUNEISEN:
-        return mg.energy_from_temperature(params, rho, t)
-    if model_id == IDEAL_GAS:
-        return gases.ideal_energy_from_temperature(params, rho, t)
-    if model_id == STIFFENED_GAS:
-        return gases.stiffened_energy_from_temperature(params, rho, t)
-    if model_id == TABULATED:
-        return tab.energy_from_temperature(params, rho, t)
-    return np.nan
+_NAN3 = (np.nan, np.nan, np.nan)
 
-
-@njit(cache=True, inline="always")
-def energy_from_pressure(model_id, params, rho, p):
-    """E(ρ, P), erg/g: the energy that gives pressure P at density ρ (all three are linear in E)."""
-    if model_id == MIE_GRUNEISEN:
-        return mg.energy_from_pressure(params, rho, p)
-    if model_id == IDEAL_GAS:
-        return gases.ideal_energy_from_pressure(params, rho, p)
-    if model_id == STIFFENED_GAS:
-        return gases.stiffened_energy_from_pressure(params, rho, p)
-    if model_id == TABULATED:
-        return tab.energy_from_pressure(params, rho, p)
-    return np.nan
+#: P(ρ, E), dyne/cm².
+pressure = _dispatch("pressure", np.nan)
+#: c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ, cm²/s² (may be ≤ 0 in strong tension; not clamped).
+sound_speed_squared = _dispatch("sound_speed_squared", np.nan)
+#: (P, ∂P/∂ρ|_E, ∂P/∂E|_ρ): dyne/cm², cm²/s², g/cm³ (c² = ∂P/∂ρ + P/ρ² ∂P/∂E).
+pressure_derivatives = _dispatch("pressure_derivatives", _NAN3)
+#: (P, c²) of one evaluation: dyne/cm², cm²/s² (c² not clamped).
+pressure_sound_speed_squared = _dispatch("pressure_sound_speed_squared", (np.nan, np.nan))
+#: T(ρ, E), eV.
+temperature = _dispatch("temperature", np.nan)
+#: E(ρ, T), erg/g.
+energy_from_temperature = _dispatch("energy_from_temperature", np.nan)
+#: E(ρ, P), erg/g: the energy that gives pressure P at density ρ (linear in E but the table).
+energy_from_pressure = _dispatch("energy_from_pressure", np.nan)
 
 
 # ---- array maps ------------------------------------------------------------------------------
 
-_PRESSURE = 0
-_SOUND_SPEED_SQUARED = 1
-_TEMPERATURE = 2
-_ENERGY_FROM_TEMPERATURE = 3
-_ENERGY_FROM_PRESSURE = 4
+def _array_map(point, what: str):
+    """`point` broadcast over NumPy arrays of ρ and x (one compiled loop per point function)."""
+
+    @njit(cache=True)
+    def each(model_id, params, rho, x, out):
+        for i in range(rho.size):
+            out[i] = point(model_id, params, rho[i], x[i])
+
+    def broadcast(model_id: int, params: np.ndarray, rho, x) -> np.ndarray | float:
+        r, v = np.broadcast_arrays(np.asarray(rho, dtype=np.float64),
+                                   np.asarray(x, dtype=np.float64))
+        out = np.empty(r.shape, dtype=np.float64)
+        each(model_id, params, np.ascontiguousarray(r).ravel(), np.ascontiguousarray(v).ravel(),
+             out.reshape(-1))
+        return float(out) if out.ndim == 0 else out
+
+    broadcast.__doc__ = f"{what} broadcast over arrays."
+    return broadcast
 
 
-@njit(cache=True, inline="always")
-def _map(which, model_id, params, rho, x, out):
-    for i in range(rho.size):
-        if which == _PRESSURE:
-            out[i] = pressure(model_id, params, rho[i], x[i])
-        elif which == _SOUND_SPEED_SQUARED:
-            out[i] = sound_speed_squared(model_id, params, rho[i], x[i])
-        elif which == _TEMPERATURE:
-            out[i] = temperature(model_id, params, rho[i], x[i])
-        elif which == _ENERGY_FROM_TEMPERATURE:
-            out[i] = energy_from_temperature(model_id, params, rho[i], x[i])
-        else:
-            out[i] = energy_from_pressure(model_id, params, rho[i], x[i])
-
-
-def _broadcast(which: int, model_id: int, params: np.ndarray, rho, x) -> np.ndarray | float:
-    r, v = np.broadcast_arrays(np.asarray(rho, dtype=np.float64), np.asarray(x, dtype=np.float64))
-    out = np.empty(r.shape, dtype=np.float64)
-    _map(which, model_id, params, np.ascontiguousarray(r).ravel(), np.ascontiguousarray(v).ravel(),
-         out.reshape(-1))
-    return float(out) if out.ndim == 0 else out
-
-
-def pressure_array(model_id: int, params: np.ndarray, rho, e) -> np.ndarray | float:
-    """P(ρ, E) broadcast over arrays, dyne/cm²."""
-    return _broadcast(_PRESSURE, model_id, params, rho, e)
-
-
-def sound_speed_squared_array(model_id: int, params: np.ndarray, rho, e) -> np.ndarray | float:
-    """c²(ρ, E) broadcast over arrays, cm²/s²."""
-    return _broadcast(_SOUND_SPEED_SQUARED, model_id, params, rho, e)
-
-
-def temperature_array(model_id: int, params: np.ndarray, rho, e) -> np.ndarray | float:
-    """T(ρ, E) broadcast over arrays, eV."""
-    return _broadcast(_TEMPERATURE, model_id, params, rho, e)
-
-
-def energy_from_temperature_array(model_id: int, params: np.ndarray, rho, t) -> np.ndarray | float:
-    """E(ρ, T) broadcast over arrays, erg/g."""
-    return _broadcast(_ENERGY_FROM_TEMPERATURE, model_id, params, rho, t)
-
-
-def energy_from_pressure_array(model_id: int, params: np.ndarray, rho, p) -> np.ndarray | float:
-    """E(ρ, P) broadcast over arrays, erg/g."""
-    return _broadcast(_ENERGY_FROM_PRESSURE, model_id, params, rho, p)
+pressure_array = _array_map(pressure, "P(ρ, E), dyne/cm²,")
+sound_speed_squared_array = _array_map(sound_speed_squared, "c²(ρ, E), cm²/s²,")
+temperature_array = _array_map(temperature, "T(ρ, E), eV,")
+energy_from_temperature_array = _array_map(energy_from_temperature, "E(ρ, T), erg/g,")
+energy_from_pressure_array = _array_map(energy_from_pressure, "E(ρ, P), erg/g,")

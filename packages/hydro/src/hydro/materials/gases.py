@@ -46,6 +46,11 @@ def ideal_pressure_derivatives(params, rho, e):
 
 
 @njit(cache=True, inline="always")
+def ideal_pressure_sound_speed_squared(params, rho, e):
+    return ideal_pressure(params, rho, e), ideal_sound_speed_squared(params, rho, e)
+
+
+@njit(cache=True, inline="always")
 def stiffened_pressure_derivatives(params, rho, e):
     g = params[SG_GAMMA]
     return (g - 1.0) * rho * e - g * params[SG_P_INF], (g - 1.0) * e, (g - 1.0) * rho
@@ -78,3 +83,8 @@ def stiffened_energy_from_temperature(params, rho, t):
 def stiffened_energy_from_pressure(params, rho, p):
     g = params[SG_GAMMA]
     return (p + g * params[SG_P_INF]) / ((g - 1.0) * rho)
+
+
+@njit(cache=True, inline="always")
+def stiffened_pressure_sound_speed_squared(params, rho, e):
+    return stiffened_pressure(params, rho, e), stiffened_sound_speed_squared(params, rho, e)

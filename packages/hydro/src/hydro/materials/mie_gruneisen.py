@@ -129,6 +129,13 @@ def pressure_derivatives(params, rho, e):
 
 
 @njit(cache=True, inline="always")
+def pressure_sound_speed_squared(params, rho, e):
+    """(P, c²) from one evaluation of the reference curve: dyne/cm², cm²/s²."""
+    p, dp_drho, dp_de = pressure_derivatives(params, rho, e)
+    return p, dp_drho + p * dp_de / (rho * rho)
+
+
+@njit(cache=True, inline="always")
 def temperature(params, rho, e):
     """T(ρ, E) = T_R + (E − E_R)/cv in eV."""
     mu = compression(params, rho)

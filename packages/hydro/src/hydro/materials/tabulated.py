@@ -47,9 +47,9 @@ states far from any physical one (the fully compacted trial α = 1 of a distende
 the solid at the bulk density with the bulk energy: T < 0 for the analytic aluminium), and
 the interface's mixed cells carry traces of a material (volume fraction ~1e-11) at extreme
 densities; a NaN there would stop the run. A material that is really present outside its
-table is an error: the solver's end-of-step check (`hydro.solver.cell_physics.eos_table`)
+table is an error: the solver's end-of-step check (`hydro.solver.cell_physics.table_check`)
 stops the run when a tabulated material with volume fraction ≥
-`hydro.solver.cell_physics.eos_table.FRAC_CHECK` is at a density outside the grid or an
+`hydro.solver.cell_physics.table_check.FRAC_CHECK` is at a density outside the grid or an
 energy above the last isotherm, naming the material, the variable and the value
 (`TableRangeError`). Below the first isotherm is allowed: that
 continuation is the Mie–Grüneisen physics of the cold edge.
@@ -338,6 +338,13 @@ def sound_speed_squared(params, rho, e):
     """c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ, cm²/s²."""
     p, dp_drho, dp_de = _state(params, rho, e)
     return dp_drho + p * dp_de / (rho * rho)
+
+
+@njit(cache=True)
+def pressure_sound_speed_squared(params, rho, e):
+    """(P, c²) of one temperature solve: dyne/cm², cm²/s²."""
+    p, dp_drho, dp_de = _state(params, rho, e)
+    return p, dp_drho + p * dp_de / (rho * rho)
 
 
 @njit(cache=True)

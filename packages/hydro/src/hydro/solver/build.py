@@ -1,10 +1,10 @@
 """Which solver a scene gets: the single-material core, or the multi-material one.
 
 A scene whose regions use one material without porosity or strength and cover the grid runs
-`driver.Simulation`, which has no interface code at all; anything else (several materials,
-void, a P–α porous material, whose α only the multi-material state carries, a material
-with von Mises strength, whose deviator lives beside it in `strength`, or a material whose
-scene sets a finite `tension_limit`, whose cutoff opens void) runs
+`single.SingleMaterialSimulation`, which has no interface code at all; anything else (several
+materials, void, a P–α porous material, whose α only the multi-material state carries, a
+material with von Mises strength, whose deviator lives beside it in `strength`, or a material
+whose scene sets a finite `tension_limit`, whose cutoff opens void) runs
 `multi.MultiMaterialSimulation`. Capabilities still missing raise `UnsupportedSceneError`.
 """
 
@@ -15,10 +15,11 @@ import math
 import numpy as np
 
 from hydro.scene import Scene, SceneError
-from hydro.solver.driver import Simulation
 from hydro.solver.errors import UnsupportedSceneError
 from hydro.solver.grid import initial
 from hydro.solver.multi import MultiMaterialSimulation
+from hydro.solver.simulation import Simulation
+from hydro.solver.single import SingleMaterialSimulation
 from hydro.solver.support import single_material
 
 
@@ -63,4 +64,4 @@ def build_simulation(scene: Scene) -> Simulation:
     if needs_multi_material(scene, fractions):
         check_multi_material(scene)
         return MultiMaterialSimulation(scene, fractions=fractions)
-    return Simulation(scene, single_material(scene), fractions=fractions)
+    return SingleMaterialSimulation(scene, single_material(scene), fractions=fractions)

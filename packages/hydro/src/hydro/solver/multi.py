@@ -1,11 +1,11 @@
 """The time loop of a multi-material run (several materials and/or void in the cells).
 
-The same Lagrange-remap step as `driver.Simulation`, with the per-material kernels in place of
-the single-material ones: the mixed-cell closure (`mixed_lagrange`) in the predictor and
-corrector, each material's EoS and the cell mixture, and in every remap sweep the PLIC
-reconstruction (`interface`) with per-material fluxes and update (`mixed_remap`). The node
-momentum remap, the uniaxial artificial viscosity and its node forces
-(`lagrange_directional`) are shared unchanged, fed with the cell mixture.
+The phases of the Lagrange-remap step of `simulation.Simulation` for several materials: the
+mixed-cell closure (`mixed_lagrange`) in the predictor and corrector, each material's EoS and
+the cell mixture, and in every remap sweep the PLIC reconstruction (`interface`) with
+per-material fluxes and update (`mixed_remap`). The node momentum remap, the uniaxial artificial
+viscosity and its node forces (`lagrange_directional`) are shared unchanged, fed with the cell
+mixture.
 Materials with von Mises strength carry their deviatoric stress (`strength`): updated,
 worked and pushing the nodes in the predictor and corrector, remapped with their material.
 P–α porous materials carry their distension α: advanced with the pressure after the
@@ -29,12 +29,11 @@ from hydro.solver.boundaries import side_fluxes as sides
 from hydro.solver.boundaries.free_surface import free_surface_nodes, receding_nodes
 from hydro.solver.boundaries.ghost_fluxes import outflow_ghost_fluxes_r, outflow_ghost_fluxes_z
 from hydro.solver.boundaries.void_inflow import void_ghosts_r, void_ghosts_z
-from hydro.solver.cell_physics.eos_table import check_tables
-from hydro.solver.cell_physics.eos_update import eos_update_present
+from hydro.solver.cell_physics.eos_update import eos_update
 from hydro.solver.cell_physics.porosity_step import Porosity, build_porosity
 from hydro.solver.cell_physics.strength import Strength, build_strength
+from hydro.solver.cell_physics.table_check import check_tables
 from hydro.solver.cell_physics.tension import tension_cutoff, tension_limits
-from hydro.solver.driver import Simulation
 from hydro.solver.errors import SolverError
 from hydro.solver.grid import initial
 from hydro.solver.grid.mixed_state import MaterialState, allocate_materials
@@ -56,6 +55,7 @@ from hydro.solver.remap.momentum import (
     node_masses_z,
 )
 from hydro.solver.remap.remap import sweep_volumes
+from hydro.solver.simulation import Simulation
 
 
 class MultiMaterialSimulation(Simulation):
@@ -65,7 +65,7 @@ class MultiMaterialSimulation(Simulation):
                  fractions: np.ndarray | None = None) -> None:
         """`fractions`: the scene's region volume fractions with void allowed
         (`initial.region_fractions`) where the caller has them, else computed here."""
-        self._common(scene, kinetic_energy_fix, None)
+        super().__init__(scene, kinetic_energy_fix)
         names = scene.material_names
         materials = [scene.materials[name] for name in names]
         self.n = len(materials)
@@ -124,9 +124,8 @@ class MultiMaterialSimulation(Simulation):
         ms, m = self.mat, self.mesh
         for i in range(self.n):
             if i not in self.porous:
-                eos_update_present(int(self.eos_ids[i]), self.eos_params_all[i], frac[i],
-                                   rho[i], ener[i], ms.mat_pressure[i], ms.mat_soundspeed[i],
-                                   m.nr, m.nz)
+                eos_update(int(self.eos_ids[i]), self.eos_params_all[i], frac[i], rho[i],
+                           ener[i], ms.mat_pressure[i], ms.mat_soundspeed[i], m.nr, m.nz)
         if self.porosity is not None:
             if update_alpha:
                 self.porosity.update(ms, frac, rho, ener, m)
@@ -159,7 +158,7 @@ class MultiMaterialSimulation(Simulation):
             self.spall_cells += opened
             self._cell_mixture(ms.frac0, ms.rho0, ms.ener0, s.density0, s.energy0)
 
-    # ---- the phases of one step (the skeleton is `driver.Simulation.step`) -----------------
+    # ---- the phases of one step (the skeleton is `Simulation.step`) -----------------
     def _lagrange_start(self) -> None:
         """P^n of the porous materials, the free-surface nodes of the sides and the pure /
         mixed classification, for the Lagrangian phase."""
@@ -216,14 +215,12 @@ class MultiMaterialSimulation(Simulation):
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
 
-    def _finish(self, dt: float, dt_allowed: float) -> None:
-        """Swap the time levels, count the step, and the end-of-step EoS, cutoff and check."""
-        self._swap_time_levels()
+    def _swap_time_levels(self) -> None:
+        """The bulk state's, the materials' and the deviator's time levels."""
+        super()._swap_time_levels()
         self.mat.swap()
         if self.strength is not None:
             self.strength.swap()
-        self._record(dt, dt_allowed)
-        self._check()
 
     def _halo_materials(self) -> None:
         ms, nr, nz, bc = self.mat, self.mesh.nr, self.mesh.nz, self.bc
@@ -307,6 +304,7 @@ class MultiMaterialSimulation(Simulation):
         materials; NaN in all-void cells)."""
         s, ms, m = self.state, self.mat, self.mesh
         self._mix(ms.frac0, ms.rho0, ms.ener0, s.density0, s.energy0)
+        bulk = super().fields()
         cells = m.interior
         every = (slice(None), *cells)
         frac = ms.frac0[(slice(0, self.n), *cells)].copy()
@@ -319,22 +317,10 @@ class MultiMaterialSimulation(Simulation):
             t = np.asarray(self.scene.materials[name].eos.temperature(alpha[i] * rho[i],
                                                                       ener[i]))
             heat += np.where(frac[i] > 0.0, partial[i] * t, 0.0)
-        density = s.density0[cells].copy()
-        nodes = m.interior_nodes
-
-        def centred(v: np.ndarray) -> np.ndarray:
-            q = v[nodes]
-            return 0.25 * (q[:-1, :-1] + q[:-1, 1:] + q[1:, :-1] + q[1:, 1:])
-
         with np.errstate(invalid="ignore", divide="ignore"):
-            temperature = np.where(density > 0.0, heat / density, np.nan)
+            temperature = np.where(bulk["density"] > 0.0, heat / bulk["density"], np.nan)
         return {
-            "density": density,
-            "energy": s.energy0[cells].copy(),
-            "pressure": s.pressure[cells].copy(),
-            "soundspeed": s.soundspeed[cells].copy(),
-            "velocity_r": centred(s.vel_r0),
-            "velocity_z": centred(s.vel_z0),
+            **bulk,
             "volume_fraction": frac,
             "partial_density": partial,
             "temperature": temperature,

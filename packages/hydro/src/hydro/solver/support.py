@@ -22,7 +22,7 @@ def single_material(scene: Scene) -> Material:
     material = scene.materials[used[0]]
     if material.porosity is not None:
         # α lives in the multi-material state: `build.build_simulation` sends porous scenes
-        # there, so only a direct `driver.Simulation` of a porous scene gets here
+        # there, so only a direct `single.SingleMaterialSimulation` of a porous scene gets here
         raise UnsupportedSceneError(
             "P–α porosity in the single-material solver",
             f"materials.{material.name}.porosity: run it with build.build_simulation "
@@ -30,7 +30,7 @@ def single_material(scene: Scene) -> Material:
         )
     if material.strength is not None:
         # the deviator lives beside the multi-material state: `build.build_simulation` sends
-        # strength scenes there, so only a direct `driver.Simulation` of one gets here
+        # strength scenes there, so only a direct `single.SingleMaterialSimulation` of one gets here
         raise UnsupportedSceneError(
             "material strength in the single-material solver",
             f"materials.{material.name}.strength: run it with build.build_simulation "

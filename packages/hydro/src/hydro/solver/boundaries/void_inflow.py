@@ -8,7 +8,8 @@ ghost cells beyond each outflow face whose volume flux points into the grid are 
 moves void in — the body's surface leaves the side — and mass, energy and momentum come in
 nowhere. Faces with outward flow keep the zero-gradient ghosts, so outflow is unchanged. A
 `free` side (vacuum beyond it) has void ghosts at every face, in every sweep. The
-single-material path (`driver.Simulation`, no void phase) keeps the plain zero-gradient side.
+single-material path (`single.SingleMaterialSimulation`, no void phase) keeps the plain
+zero-gradient side.
 """
 
 from numba import njit

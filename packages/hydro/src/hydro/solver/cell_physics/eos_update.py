@@ -1,127 +1,62 @@
-"""Pressure and sound speed of every interior cell from its density and specific energy.
+"""Pressure and sound speed of the cells of one material from their density and specific energy.
 
-The model dispatch happens once per call, outside the cell loop, so each loop calls one
-model's point functions (`hydro.materials.gases`, `hydro.materials.mie_gruneisen`) and the
-ideal-gas loop vectorises. A tabulated EoS's loops live in `eos_table` (only its id reaches
-them). An unknown model id gives NaN, which the state check reports.
+One cell loop, written once (`_eos_loop`) and compiled once per EoS model with that model's
+(P, c²) point function (`hydro.materials.eos.MODELS`): the model is fixed inside each compiled
+loop, so no cell tests the model id and the ideal-gas loop of a one-material run vectorises
+(a per-cell dispatch made that loop 10× slower, measured). `eos_update` picks the model's loop
+by its id. c² < 0 (strong tension) gives c = 0. An unknown model id gives NaN, which the state
+check reports.
 """
 
 import math
+import types
 
 import numpy as np
 from numba import njit
 
-from hydro.materials import gases
-from hydro.materials import mie_gruneisen as mg
-from hydro.materials.layout import IDEAL_GAS, MIE_GRUNEISEN, STIFFENED_GAS, TABULATED
-from hydro.solver.cell_physics.eos_table import table_update, table_update_present
+from hydro.materials import eos
 from hydro.solver.grid.layout import NG
 
 
-@njit(cache=True, error_model="numpy")
-def _ideal(params, density, energy, pressure, soundspeed, nr, nz):
+def _eos_loop(params, frac, density, energy, pressure, soundspeed, nr, nz):
+    """P, c in the interior cells where `frac` > 0, or in every one with `frac` None (compiled
+    apart: that loop has no test at all). `pressure_sound_speed_squared` is the model's, bound
+    by `_instantiate`."""
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
-            rho, e = density[k, j], energy[k, j]
-            pressure[k, j] = gases.ideal_pressure(params, rho, e)
-            soundspeed[k, j] = math.sqrt(max(gases.ideal_sound_speed_squared(params, rho, e),
-                                             0.0))
-
-
-@njit(cache=True, error_model="numpy")
-def _stiffened(params, density, energy, pressure, soundspeed, nr, nz):
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            rho, e = density[k, j], energy[k, j]
-            pressure[k, j] = gases.stiffened_pressure(params, rho, e)
-            soundspeed[k, j] = math.sqrt(max(gases.stiffened_sound_speed_squared(params, rho, e),
-                                             0.0))
-
-
-@njit(cache=True, error_model="numpy")
-def _mie_gruneisen(params, density, energy, pressure, soundspeed, nr, nz):
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            rho, e = density[k, j], energy[k, j]
-            pressure[k, j] = mg.pressure(params, rho, e)
-            soundspeed[k, j] = math.sqrt(max(mg.sound_speed_squared(params, rho, e), 0.0))
-
-
-@njit(cache=True, error_model="numpy")
-def eos_update(eos_id, eos_params, density, energy, pressure, soundspeed, nr, nz):
-    """P (dyne/cm²) and c (cm/s) of one material from ρ (g/cm³) and E (erg/g); c² < 0 → c = 0."""
-    if eos_id == IDEAL_GAS:
-        _ideal(eos_params, density, energy, pressure, soundspeed, nr, nz)
-    elif eos_id == STIFFENED_GAS:
-        _stiffened(eos_params, density, energy, pressure, soundspeed, nr, nz)
-    elif eos_id == MIE_GRUNEISEN:
-        _mie_gruneisen(eos_params, density, energy, pressure, soundspeed, nr, nz)
-    elif eos_id == TABULATED:
-        table_update(eos_params, density, energy, pressure, soundspeed, nr, nz)
-    else:
-        pressure[:, :] = np.nan
-        soundspeed[:, :] = np.nan
-
-
-@njit(cache=True, error_model="numpy")
-def _ideal_present(params, frac, density, energy, pressure, soundspeed, nr, nz):
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            if frac[k, j] > 0.0:
-                rho, e = density[k, j], energy[k, j]
-                pressure[k, j] = gases.ideal_pressure(params, rho, e)
-                soundspeed[k, j] = math.sqrt(
-                    max(gases.ideal_sound_speed_squared(params, rho, e), 0.0))
-
-
-@njit(cache=True, error_model="numpy")
-def _stiffened_present(params, frac, density, energy, pressure, soundspeed, nr, nz):
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            if frac[k, j] > 0.0:
-                rho, e = density[k, j], energy[k, j]
-                pressure[k, j] = gases.stiffened_pressure(params, rho, e)
-                soundspeed[k, j] = math.sqrt(
-                    max(gases.stiffened_sound_speed_squared(params, rho, e), 0.0))
-
-
-@njit(cache=True, error_model="numpy")
-def _mie_gruneisen_present(params, frac, density, energy, pressure, soundspeed, nr, nz):
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            if frac[k, j] > 0.0:
-                rho = density[k, j]
-                # one evaluation of the reference curve for P and c² = P_ρ + P P_E / ρ²
-                p, dp_drho, dp_de = mg.pressure_derivatives(params, rho, energy[k, j])
+            if frac is None or frac[k, j] > 0.0:
+                p, c2 = pressure_sound_speed_squared(params, density[k, j],  # noqa: F821
+                                                     energy[k, j])
                 pressure[k, j] = p
-                soundspeed[k, j] = math.sqrt(max(dp_drho + p * dp_de / (rho * rho), 0.0))
+                soundspeed[k, j] = math.sqrt(max(c2, 0.0))
 
 
-@njit(cache=True, error_model="numpy")
-def eos_update_present(eos_id, eos_params, frac, density, energy, pressure, soundspeed, nr,
-                       nz):
-    """As `eos_update` for one material of a multi-material run, only in the interior cells
-    where its volume fraction `frac` is positive (elsewhere P and c are left as they are)."""
-    if eos_id == IDEAL_GAS:
-        _ideal_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
-    elif eos_id == STIFFENED_GAS:
-        _stiffened_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
-    elif eos_id == MIE_GRUNEISEN:
-        _mie_gruneisen_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
-    elif eos_id == TABULATED:
-        table_update_present(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)
-    else:
+def _instantiate(model_id: int, model) -> object:
+    """`_eos_loop` with the model's point function as its global, under a name of its own (so
+    that each model's compiled loop has its own Numba cache file; a closure would not be
+    cached across processes)."""
+    name = f"eos_loop_{model_id}"
+    env = {**globals(), "pressure_sound_speed_squared": model.pressure_sound_speed_squared}
+    loop = types.FunctionType(_eos_loop.__code__, env, name)
+    loop.__qualname__ = name
+    loop.__doc__ = _eos_loop.__doc__
+    return njit(cache=True, error_model="numpy")(loop)
+
+
+_LOOPS = {model_id: _instantiate(model_id, model) for model_id, model in eos.MODELS.items()}
+
+
+def eos_update(eos_id: int, eos_params: np.ndarray, frac: np.ndarray | None,
+               density: np.ndarray, energy: np.ndarray, pressure: np.ndarray,
+               soundspeed: np.ndarray, nr: int, nz: int) -> None:
+    """P (dyne/cm²) and c (cm/s) of one material from ρ (g/cm³) and E (erg/g) in the interior
+    cells where its volume fraction `frac` is positive (elsewhere P and c are left as they
+    are); `frac` None: every interior cell (a one-material run)."""
+    loop = _LOOPS.get(int(eos_id))
+    if loop is None:
         pressure[:, :] = np.nan
         soundspeed[:, :] = np.nan
+        return
+    loop(eos_params, frac, density, energy, pressure, soundspeed, nr, nz)

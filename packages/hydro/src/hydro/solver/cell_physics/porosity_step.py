@@ -26,7 +26,7 @@ from hydro.solver.cell_physics.alpha_remap import (
     alpha_from_mass,
     alpha_mass,
 )
-from hydro.solver.cell_physics.porous_update import porous_eos_present, porous_update_present
+from hydro.solver.cell_physics.porous_update import porous_eos, porous_state_update
 from hydro.solver.grid.mesh import Mesh
 from hydro.solver.grid.mixed_state import MaterialState
 
@@ -52,17 +52,17 @@ class Porosity:
     def update(self, ms: MaterialState, frac, rho, ener, mesh: Mesh,
                with_state: bool = True) -> None:
         """α^{new} (into `alpha1`) from the new ρ_m, E_m and the start-of-step α^n, P^n, and
-        with `with_state` their P_m, c_m (`porous_update.porous_update_present`)."""
+        with `with_state` their P_m, c_m (`porous_update.porous_state_update`)."""
         for i in self.mat:
-            porous_update_present(int(self.eos_ids[i]), self.eos_params[i], self.por_params[i],
+            porous_state_update(int(self.eos_ids[i]), self.eos_params[i], self.por_params[i],
                                   frac[i], rho[i], ener[i], ms.alpha0[i], ms.pres_old[i],
                                   ms.alpha1[i], ms.mat_pressure[i], ms.mat_soundspeed[i],
                                   mesh.nr, mesh.nz, with_state)
 
     def eos(self, ms: MaterialState, frac, rho, ener, mesh: Mesh) -> None:
-        """P_m, c_m at the current α (level 0; `porous_update.porous_eos_present`)."""
+        """P_m, c_m at the current α (level 0; `porous_update.porous_eos`)."""
         for i in self.mat:
-            porous_eos_present(int(self.eos_ids[i]), self.eos_params[i], self.por_params[i],
+            porous_eos(int(self.eos_ids[i]), self.eos_params[i], self.por_params[i],
                                frac[i], rho[i], ener[i], ms.alpha0[i], ms.mat_pressure[i],
                                ms.mat_soundspeed[i], mesh.nr, mesh.nz)
 

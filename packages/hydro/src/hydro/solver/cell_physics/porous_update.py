@@ -3,7 +3,7 @@
 Per porous material m and cell, the state is (ρ_m, E_m, α_m): bulk density, specific energy,
 distension. Two kernels, both only in the interior cells that hold the material (f_m > 0):
 
-* `porous_update_present` — the Lagrangian step's consistent update: from the start-of-step
+* `porous_state_update` — the Lagrangian step's consistent update: from the start-of-step
   (α^n, P^n) and the new (ρ, E), (α, P) = `porosity.update` (α on the crush curve α_max(P)
   when loading there, on the elastic branch otherwise; 1 ≤ α ≤ α0; compaction irreversible).
   Called after the predictor (→ α^{n+½}, P^{n+½}) and after the corrector (→ α^{n+1} of the
@@ -13,7 +13,7 @@ distension. Two kernels, both only in the interior cells that hold the material 
   from (0, α0). Such a state that is still in
   tension (P̄(α0ρ, E) ≤ 0) stays at α0 with P = P̄(α0ρ, E)/α0 exactly — no iteration — as does
   a fully compacted one (α = 1: P = P̄(ρ, E)), which keeps unshocked and crushed cells cheap;
-* `porous_eos_present` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
+* `porous_eos` — P = P̄(αρ, E)/α and c = h(α) c̄(αρ, E) at fixed α: the EoS of the
   remapped state (the check at the end of a step, the read-out).
 
 The flat-part rule is continuous in α^n: the start slides linearly from (0, α0) to (P^n, α^n) as
@@ -104,7 +104,7 @@ def _on_flat_part(pp, a_old, p_start):
 
 
 @njit(cache=True, error_model="numpy")
-def porous_update_present(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha, pressure,
+def porous_state_update(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha, pressure,
                           soundspeed, nr, nz, with_state=True):
     """α (−), P (dyne/cm²), c (cm/s) of one porous material from the new ρ (g/cm³), E (erg/g)
     and the start-of-step α_old, p_old, in the interior cells where f > 0 (α0 elsewhere).
@@ -135,7 +135,7 @@ def porous_update_present(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alp
 
 
 @njit(cache=True, error_model="numpy")
-def porous_eos_present(eos_id, ep, pp, frac, rho, ener, alpha, pressure, soundspeed, nr, nz):
+def porous_eos(eos_id, ep, pp, frac, rho, ener, alpha, pressure, soundspeed, nr, nz):
     """P = P̄(αρ, E)/α (dyne/cm²) and the porous c (cm/s) at the cells' α, where f > 0."""
     for i_k in range(nz):
         k = NG + i_k

@@ -23,8 +23,9 @@ without it the material gets its default (`tension_limit`). Default limits
 * the gases: no cutoff (an ideal gas has P ≥ 0; a stiffened gas keeps its −p_inf floor).
 
 Only the multi-material path applies it (it needs a void phase to open into); a scene of one
-material filling the grid (`driver.Simulation`) has no cutoff unless its material sets a finite
-`tension_limit`, which sends it to the multi-material path (`build.needs_multi_material`).
+material filling the grid (`single.SingleMaterialSimulation`) has no cutoff unless its
+material sets a finite `tension_limit`, which sends it to the multi-material path
+(`build.needs_multi_material`).
 """
 
 import math

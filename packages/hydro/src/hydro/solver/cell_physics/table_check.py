@@ -1,47 +1,16 @@
-"""Pressure and sound speed of the cells of a tabulated material (`hydro.materials.tabulated`).
+"""Whether a tabulated material (`hydro.materials.tabulated`) has left its table.
 
-Per cell: T from Ẽ(ρ, T) = E (bracketed Newton on the interpolant), then P = ρ² F̃_ρ and
-c² = ∂P/∂ρ|_E + (P/ρ²) ∂P/∂E|_ρ from the same F̃; c² < 0 → c = 0; beyond the table its
-continuations (`hydro.materials.tabulated`). `check_tables`, called by the end-of-step check
-of a scene with a table, stops the run where a tabulated material is present outside its
-table, naming the material, the variable and the value.
+`check_tables`, called by the end-of-step check of a scene with a table, stops the run where
+a tabulated material is present outside its table, naming the material, the variable and the
+value. (Its P and c are the common EoS loop's, `eos_update`; beyond the table they follow the
+table's continuations.)
 """
-
-import math
 
 import numpy as np
 from numba import njit
 
 from hydro.materials import tabulated as tab
 from hydro.solver.grid.layout import NG
-
-
-@njit(cache=True, error_model="numpy")
-def table_update(params, density, energy, pressure, soundspeed, nr, nz):
-    """P (dyne/cm²) and c (cm/s) of every interior cell from ρ (g/cm³) and E (erg/g)."""
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            rho = density[k, j]
-            p, dp_drho, dp_de = tab.pressure_derivatives(params, rho, energy[k, j])
-            pressure[k, j] = p
-            soundspeed[k, j] = math.sqrt(max(dp_drho + p * dp_de / (rho * rho), 0.0))
-
-
-@njit(cache=True, error_model="numpy")
-def table_update_present(params, frac, density, energy, pressure, soundspeed, nr, nz):
-    """As `table_update`, only in the interior cells where the volume fraction `frac` > 0."""
-    for i_k in range(nz):
-        k = NG + i_k
-        for i_j in range(nr):
-            j = NG + i_j
-            if frac[k, j] > 0.0:
-                rho = density[k, j]
-                p, dp_drho, dp_de = tab.pressure_derivatives(params, rho, energy[k, j])
-                pressure[k, j] = p
-                soundspeed[k, j] = math.sqrt(max(dp_drho + p * dp_de / (rho * rho), 0.0))
-
 
 #: A tabulated material outside its table stops the run where its volume fraction is at least
 #: this (`hydro.materials.tabulated`, "Continuations"): the traces of a material that the
