@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import subprocess
+import sys
 import time
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -128,6 +129,8 @@ def _generate(config: DatasetConfig, out: Path, part: int, of: int, workers: int
     todo = run.pending_tasks()
     fn = functools.partial(make_sample, config=config, runner=runner,
                            noise_names=run.layout.noise_names)
+    if progress and todo:
+        _announce_compilation()
     results = _executor(fn, todo, workers, scheduler, dask)
     bar = _progress(len(todo), config.name, progress)
     try:
@@ -152,6 +155,16 @@ def _executor(fn, todo, workers, scheduler, dask):
     if workers == 1:
         return executors.run_serial(fn, todo)
     return executors.run_pool(fn, todo, workers)
+
+
+def _announce_compilation() -> None:
+    """One line before the first samples if the flyer-plate kernels must compile first (each
+    worker's first sample then waits for them; the bar's rate smooths it out)."""
+    from hydro.solver.kernel_cache import compile_note
+
+    note = compile_note(multi=True)
+    if note is not None:
+        print(note, file=sys.stderr, flush=True)
 
 
 def _progress(total: int, name: str, enabled: bool):

@@ -169,3 +169,53 @@ def test_progress_bar_runs_in_simulated_time(capsys):
     ds = run(_sod(), progress=True)
     assert ds.attrs["steps"] > 0
     assert "sod_z" in capsys.readouterr().err
+
+
+def test_a_run_with_compiled_kernels_prints_no_compile_line(capsys):
+    """The kernels are compiled (the suite's warm-up, or the run above): no line, and the
+    cache check agrees with Numba's own cache index."""
+    from hydro.solver.kernel_cache import compile_note, kernels_cached
+
+    run(_sod(), progress=True)
+    assert kernels_cached(multi=False)
+    assert compile_note(multi=False) is None
+    assert "compiling solver kernels" not in capsys.readouterr().err
+
+
+def test_an_empty_numba_cache_gets_the_compile_line(tmp_path):
+    """In a fresh interpreter whose Numba cache is an empty folder nothing is compiled yet:
+    one line naming the first-run compile (no kernel is compiled by asking)."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("from hydro.solver.kernel_cache import compile_note\n"
+            "print(compile_note(True)); print(compile_note(False))")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                         capture_output=True, text=True).stdout.splitlines()
+    assert len(out) == 2
+    assert all(line.startswith("compiling solver kernels, first run only, ~") for line in out)
+
+
+def test_the_progress_clock_starts_after_the_first_step():
+    """The ETA leaves out the first step (the compile): the bar's start time is reset then."""
+    from hydro.run import _MicrosecondBar
+
+    class Bar:
+        total, n, start_t, last_print_t = 10.0, 0.0, -100.0, -100.0
+
+        @staticmethod
+        def _time():
+            return 5.0
+
+        def update(self, x):
+            self.n += x
+
+    bar = Bar()
+    wrapped = _MicrosecondBar(bar)
+    wrapped.update(1e-6)
+    assert (bar.start_t, bar.n) == (5.0, 1.0)
+    bar.start_t = 7.0
+    wrapped.update(1e-6)
+    assert (bar.start_t, bar.n) == (7.0, 2.0)  # only the first step resets it

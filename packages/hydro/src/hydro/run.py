@@ -41,6 +41,8 @@ def run(scene: Scene, progress: bool = False) -> xr.Dataset:
     from hydro import __version__
 
     start = _time.perf_counter()
+    if progress:
+        _announce_compilation(scene)
     sim = build_simulation(scene)
     recorder = GaugeRecorder(scene) if scene.gauges else None
     snapshots = []
@@ -70,6 +72,18 @@ def run(scene: Scene, progress: bool = False) -> xr.Dataset:
     }
     return build_dataset(scene, snapshots, attrs,
                          recorder.history() if recorder is not None else None)
+
+
+def _announce_compilation(scene: Scene) -> None:
+    """One line on stderr before a run whose kernels are not in Numba's cache yet."""
+    import sys
+
+    from hydro.solver.build import needs_multi_material
+    from hydro.solver.kernel_cache import compile_note
+
+    note = compile_note(needs_multi_material(scene))
+    if note is not None:
+        print(note, file=sys.stderr, flush=True)
 
 
 def _after_step(sim: Simulation, bar: _MicrosecondBar | None,
@@ -187,10 +201,12 @@ def _progress_bar(scene: Scene, progress: bool):
 
 
 class _MicrosecondBar:
-    """A tqdm bar counting simulated time in µs (a step's dt arrives in s)."""
+    """A tqdm bar counting simulated time in µs (a step's dt arrives in s). Its clock starts
+    after the first step, so the ETA leaves out what the first call compiles."""
 
     def __init__(self, bar) -> None:
         self._bar = bar
+        self._first = True
 
     def __enter__(self) -> _MicrosecondBar:
         self._bar.__enter__()
@@ -201,4 +217,7 @@ class _MicrosecondBar:
 
     def update(self, dt: float) -> None:
         bar = self._bar
+        if self._first:  # the ETA from the steps after the first
+            self._first = False
+            bar.start_t = bar.last_print_t = bar._time()
         bar.update(max(0.0, min(dt * 1e6, bar.total - bar.n)))  # no overshoot by round-off
