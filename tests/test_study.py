@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 WORKFLOWS = Path(__file__).resolve().parent.parent / "workflows"
@@ -27,7 +28,14 @@ TINY = [
     "-s", "dataset.set.split={train: 0.5, validation: 0.25, test: 0.25}",
     "-s", "train.experiments=[d2p_high_low, r2p_noisy]", "-s", "train.set.trainer.max_epochs=1",
     "-s", "train.set.trainer.enable_progress_bar=false", "-s", "evaluate.n_posterior=20",
+    "-s", "reconstruct.n_cases=2", "-s", "reconstruct.n_samples=2",
 ]
+
+
+def _overrides() -> dict:
+    from datagen.config import parse_overrides
+
+    return parse_overrides([TINY[i + 1] for i in range(0, len(TINY), 2)])
 
 
 def _study(*args: str) -> subprocess.CompletedProcess:
@@ -55,9 +63,35 @@ def test_every_stage_writes_its_outputs_and_manifest(tiny_study):
         metrics = json.loads((out / "evaluate" / name / "metrics.json").read_text())
         assert metrics["n_cases"] == 6 and set(metrics["pearson_r"]) >= {"rho0", "n"}
         assert (out / "evaluate" / name / "calibration.png").is_file()
+    recon = json.loads((out / "reconstruct" / "metrics.json").read_text())
+    assert recon["n_cases"] == 2 and recon["runs"]["ran"] == 2 * 2 * 3
+    for kind in ("noisy", "ood"):
+        high = recon["kinds"][kind]["speeds"]["high"]
+        assert set(high) >= {"posterior_mean", "mean_field", "samples", "spread"}
     report = (out / "report" / "report.md").read_text()
     assert "## Experimental design" in report and "## Radiograph inference" in report
+    assert "## Density reconstruction through the hydrocode" in report
+    assert "(0.0198)" in report  # the paper's R2P-VAE mean RMSE beside ours
     assert "(0.473)" in report  # the paper's noisy-radiograph r for cs
+
+
+def test_a_run_at_the_true_parameters_reproduces_the_stored_density(tiny_study):
+    """The reconstruction's runs use the dataset's own scene, grid, times and case order: run
+    at a test case's true parameters, they give its stored aluminium density exactly."""
+    out, _ = tiny_study
+    from datagen.config import load_config
+    from pipeline.reconstruct_runs import RunTask, run_one
+    from pipeline.reconstruct_stage import truth_fields
+
+    config = study_config.load("demo", _overrides())
+    truth = np.load(out / "reconstruct" / "draws_noisy.npz")["truth"]
+    true, _, _ = truth_fields(out, ("high", "low"), 1)
+    dataset = load_config(config.dataset.config, config.dataset.set)
+    _, fields, error = run_one(RunTask(0, "noisy", "truth", tuple(truth[0])), dataset,
+                               ("high", "low"))
+    assert error == ""
+    for speed in ("high", "low"):
+        assert np.array_equal(fields[speed], true[speed][0].astype(np.float32))
 
 
 def test_rerun_skips_every_stage(tiny_study):

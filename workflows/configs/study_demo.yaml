@@ -27,6 +27,11 @@ train:
 evaluate:
   n_posterior: 500
   seed: 0
+reconstruct:                   # posterior draws back through hydro at both speeds: 10 cases ×
+  experiment: r2p_noisy        # (10 draws + the mean) × 2 noise kinds = 220 runs, ~0.2 CPU s
+  n_cases: 10                  # each at 8 × 61 (both speeds), under a minute on two cores
+  n_samples: 10
+  seed: 0
 report:
   simulator_error: >-
     at 8 × 61 the solver's aluminium density at 12 µs lies further from the 128 × 976

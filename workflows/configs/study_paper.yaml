@@ -19,6 +19,11 @@ train:
 evaluate:
   n_posterior: 1000
   seed: 0
+reconstruct:                   # the paper's: 1,000 cases × 1,000 draws (+ the mean) × 2 noise
+  experiment: r2p_noisy        # kinds ≈ 2.0e6 tasks of two 64 × 488 runs (~20 CPU s a task)
+  n_cases: 1000                # ≈ 11,000 core-hours: a cluster job, refused on one machine
+  n_samples: 1000
+  seed: 0
 report:
   simulator_error: >-
     64 × 488: L1 0.0047 g/cm³ (high speed) and 0.0042 (low) from the 128 × 976 reference at

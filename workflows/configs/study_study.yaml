@@ -31,6 +31,11 @@ train:
 evaluate:
   n_posterior: 1000
   seed: 0
+reconstruct:                   # 50 cases × (20 draws + the mean) × 2 noise kinds = 2,100 runs,
+  experiment: r2p_noisy        # 0.7 CPU s each at 16 × 122 (both speeds, measured):
+  n_cases: 50                  # ≈ 25 CPU min, 13 min on two cores
+  n_samples: 20
+  seed: 0
 report:
   simulator_error: >-
     16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.017 g/cm³ (high

@@ -14,6 +14,7 @@ train:
   experiments: [d2p_low, ..., r2p_noisy]   # shipped r2pvae configs (the paper's tables)
   set: {trainer.max_epochs: 40}            # r2pvae fit flags applied to every experiment
 evaluate: {n_posterior: 500, seed: 0}
+reconstruct: {experiment: r2p_noisy, n_cases: 10, n_samples: 10, seed: 0, workers: null}
 report: {simulator_error: "...", continuity: "...", domain: "...", scale_note: "..."}
 ```
 """
@@ -28,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
-STAGES = ("generate", "train", "evaluate", "report")
+STAGES = ("generate", "train", "evaluate", "reconstruct", "report")
 
 #: the experiments of the paper's two inference tables: experiment (a shipped r2pvae config)
 #: → (table, row). The radiograph table's "density" row is the design table's high + low.
@@ -72,18 +73,32 @@ class EvaluateStage:
 
 
 @dataclass(frozen=True)
+class ReconstructStage:
+    """Posterior draws of `experiment` run back through hydro (`reconstruct_stage`): the first
+    `n_cases` test cases (0: no reconstruction), `n_samples` draws each, `workers` processes
+    (None: every core)."""
+
+    experiment: str = "r2p_noisy"
+    n_cases: int = 10
+    n_samples: int = 10
+    seed: int = 0
+    workers: int | None = None
+
+
+@dataclass(frozen=True)
 class StudyConfig:
     name: str
     label: str
     dataset: DatasetStage
     train: TrainStage
     evaluate: EvaluateStage
+    reconstruct: ReconstructStage = field(default_factory=ReconstructStage)
     report: dict[str, Any] = field(default_factory=dict)
 
     def section(self, stage: str) -> dict[str, Any]:
         """The config section a stage depends on (plain JSON types)."""
         part = {"generate": self.dataset, "train": self.train, "evaluate": self.evaluate,
-                "report": self.report}[stage]
+                "reconstruct": self.reconstruct, "report": self.report}[stage]
         return json.loads(json.dumps(part if isinstance(part, dict) else asdict(part)))
 
     def digest(self, stage: str, upstream: str = "") -> str:
@@ -108,7 +123,8 @@ def _reject_unknown(section: Mapping[str, Any], allowed: set[str], where: str) -
 
 def from_mapping(document: Mapping[str, Any]) -> StudyConfig:
     """Validate a study config document."""
-    _reject_unknown(document, {"name", "label", "dataset", "train", "evaluate", "report"}, "")
+    _reject_unknown(document, {"name", "label", "dataset", "train", "evaluate", "reconstruct",
+                               "report"}, "")
     if not isinstance(document.get("name"), str) or not document["name"]:
         raise StudyConfigError("name", "is required (a non-empty string)")
     data, train, ev = (_mapping(document, k) for k in ("dataset", "train", "evaluate"))
@@ -135,8 +151,37 @@ def from_mapping(document: Mapping[str, Any]) -> StudyConfig:
                              data.get("cluster")),
         train=TrainStage(experiments, _mapping(train, "set")),
         evaluate=EvaluateStage(n_posterior, int(ev.get("seed", 0))),
+        reconstruct=_reconstruct_section(_mapping(document, "reconstruct"), experiments),
         report=_mapping(document, "report"),
     )
+
+
+def _count(section: Mapping[str, Any], key: str, default: int, least: int) -> int:
+    value = section.get(key, default)
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
+    if not isinstance(value, int) or isinstance(value, bool) or value < least:
+        raise StudyConfigError(f"reconstruct.{key}", f"must be an integer ≥ {least}, got "
+                                                     f"{value!r}")
+    return value
+
+
+def _reconstruct_section(section: Mapping[str, Any], experiments: tuple[str, ...]
+                         ) -> ReconstructStage:
+    _reject_unknown(section, {"experiment", "n_cases", "n_samples", "seed", "workers"},
+                    "reconstruct.")
+    experiment = section.get("experiment", "r2p_noisy")
+    n_cases = _count(section, "n_cases", 10, 0)
+    if n_cases and experiment not in experiments:
+        raise StudyConfigError("reconstruct.experiment",
+                               f"{experiment!r} is not trained (train.experiments: "
+                               f"{', '.join(experiments)}); set reconstruct.n_cases: 0 to "
+                               "skip the reconstruction")
+    workers = section.get("workers")
+    if workers is not None and (not isinstance(workers, int) or workers < 1):
+        raise StudyConfigError("reconstruct.workers", f"must be null or ≥ 1, got {workers!r}")
+    return ReconstructStage(str(experiment), n_cases, _count(section, "n_samples", 10, 2),
+                            _count(section, "seed", 0, 0), workers)
 
 
 def resolve_path(name_or_path: str | Path) -> Path:

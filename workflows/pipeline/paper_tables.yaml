@@ -38,3 +38,18 @@ r2p_table:
 density_roi:
   high: {r: [0.0, 1.5], z: [1.25, 6.0]}
   low: {r: [0.0, 1.5], z: [7.75, 9.5]}
+
+# The paper's density-reconstruction errors (g/cm³; table "R2P-VAE and R2D-Net", noisy
+# radiographs, 1,000 test cases): aluminium density, averaged over the test cases; columns
+# [in-population noise, OOD noise]; `*_roi` inside the speed's `density_roi` box. "mean": the
+# mean of the posterior draws' hydro runs; "samples": each draw's run, errors averaged over
+# the draws (the paper gives ± over the draws: rmse 0.60e-2 / 0.55e-2, mae 0.37e-3 / 0.48e-3,
+# linf 0.205 / 0.091, rmse_roi 0.74e-3 / 0.18e-2, mae_roi 0.63e-3 / 0.73e-3, linf_roi 1.74e-2
+# / 0.30e-1). Not said: which speed's field, or both pooled; the report shows each speed.
+density_errors:
+  r2p_vae_mean:    {rmse: [1.98e-2, 3.37e-2], mae: [1.84e-3, 4.42e-3], linf: [2.203, 2.743],
+                    rmse_roi: [5.96e-3, 1.36e-2], mae_roi: [3.64e-3, 7.61e-3], linf_roi: [4.64e-2, 1.30e-1]}
+  r2p_vae_samples: {rmse: [2.71e-2, 3.93e-2], mae: [2.20e-3, 4.66e-3], linf: [2.818, 2.944],
+                    rmse_roi: [7.91e-3, 1.46e-2], mae_roi: [4.67e-3, 8.33e-3], linf_roi: [6.34e-2, 1.38e-1]}
+  r2d_net:         {rmse: [6.96e-3, 3.16e-2], mae: [2.48e-3, 8.15e-3], linf: [0.851, 2.814],
+                    rmse_roi: [5.22e-3, 1.48e-2], mae_roi: [3.69e-3, 1.02e-2], linf_roi: [3.84e-2, 1.21e-1]}

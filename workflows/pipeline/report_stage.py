@@ -131,6 +131,66 @@ def _figures(out: Path, metrics: dict[str, dict[str, Any]], target: Path) -> lis
     return lines
 
 
+#: our reconstruction → the paper's column of `density_errors` it sits beside
+_RECON_PAPER = {"posterior_mean": None, "mean_field": "r2p_vae_mean",
+                "samples": "r2p_vae_samples"}
+_RECON_LABEL = {"posterior_mean": "run at the posterior mean",
+                "mean_field": "mean of the draws' runs (paper: R2P-VAE mean)",
+                "samples": "each draw's run (paper: R2P-VAE samples)"}
+
+
+def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
+    """The density-error table of `reconstruct_stage`, ours (paper) per speed and noise."""
+    path = out / "reconstruct" / "metrics.json"
+    if not path.is_file():
+        return ["Not run."]
+    m = json.loads(path.read_text())
+    if "skipped" in m:
+        return [f"Not run: {m['skipped']}."]
+    theirs = paper.get("density_errors", {})
+    lines = [f"Aluminium density at the last stored time from hydro runs of the "
+             f"`{m['experiment']}` posterior: {m['n_cases']} test cases × {m['n_samples']} "
+             "draws and the posterior mean, each run at both speeds (g/cm³, averaged over the "
+             "cases; `pipeline/reconstruct_stage.py`). Each cell: **ours (paper)**; the paper "
+             "does not say which speed its whole-field numbers pool.", ""]
+    for kind, column in (("noisy", 0), ("ood", 1)):
+        block = m["kinds"].get(kind)
+        if not block:
+            continue
+        label = "in-population noise" if kind == "noisy" else "OOD noise"
+        lines += [f"**{label}** ({block['failed_runs']} of the runs failed"
+                  + (f": {block['errors'][0]}" if block.get("errors") else "") + ")", "",
+                  "| speed | reconstruction | RMSE | MAE | L∞ | RMSE in ROI | MAE in ROI | "
+                  "L∞ in ROI |", "|---|---|---|---|---|---|---|---|"]
+        for speed, res in block["speeds"].items():
+            for method in ("posterior_mean", "mean_field", "samples"):
+                if method not in res:
+                    continue
+                ref = theirs.get(_RECON_PAPER[method] or "", {})
+                cells = []
+                for region, suffix in (("whole", ""), (f"roi_{speed}", "_roi")):
+                    for metric in ("rmse", "mae", "linf"):
+                        ours = res[method].get(region, {}).get(metric)
+                        text = "—" if ours is None else f"{ours:.3g}"
+                        if method == "samples" and ours is not None:
+                            text += f" ± {res['samples_sd'][region][metric]:.2g}"
+                        paper_value = ref.get(metric + suffix)
+                        if paper_value:
+                            text += f" ({paper_value[column]:.3g})"
+                        cells.append(text)
+                lines.append(f"| {speed} | {_RECON_LABEL[method]} | " + " | ".join(cells) + " |")
+            lines.append(f"| {speed} | spread: mean standard deviation of the runs | "
+                         f"{res.get('spread', float('nan')):.3g} | | | | | |")
+        lines.append("")
+    for speed in ("high", "low", "medium"):
+        fig = out / "reconstruct" / f"reconstruction_{speed}.png"
+        if fig.is_file():
+            (out / "report" / "figures").mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(fig, out / "report" / "figures" / fig.name)
+            lines += [f"![reconstruction {speed}](figures/{fig.name})", ""]
+    return lines
+
+
 def write_report(config: StudyConfig, out: Path) -> Path:
     """Write `OUT/report/report.md` (and its figures) from the saved outputs."""
     target = out / "report"
@@ -178,6 +238,8 @@ def write_report(config: StudyConfig, out: Path) -> Path:
               "", "MAPE (%):", "",
               *_table(_radiograph_rows(experiments), metrics, paper["r2p_table"], "mape",
                       names, ".3g"),
+              "", "## Density reconstruction through the hydrocode", "",
+              *_reconstruction_lines(out, paper),
               "", "## Calibration", "",
               "Central-interval coverage pooled over the nine parameters; a calibrated "
               "posterior lies inside the 95% binomial band. SBC: parameters whose rank "

@@ -10,7 +10,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from . import evaluate_stage, generate_stage, manifest, report_stage, train_stage
+from . import (
+    evaluate_stage,
+    generate_stage,
+    manifest,
+    reconstruct_stage,
+    report_stage,
+    train_stage,
+)
 from .config import STAGES, StudyConfig
 
 
@@ -66,6 +73,26 @@ def stage_evaluate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any
     return {"outputs": outputs, "summary": f"{len(results)} models on {sorted(cases)} test cases"}
 
 
+def stage_reconstruct(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
+    rc = config.reconstruct
+    if rc.n_cases == 0:
+        (out / "reconstruct").mkdir(parents=True, exist_ok=True)
+        path = out / "reconstruct" / "metrics.json"
+        path.write_text('{"skipped": "reconstruct.n_cases is 0"}\n')
+        return {"outputs": ["reconstruct/metrics.json"], "summary": "no reconstruction asked"}
+    if config.dataset.cluster:
+        raise ClusterStageError(
+            f"reconstruct: {rc.n_cases} cases × {rc.n_samples + 1} runs × 2 noise kinds is a "
+            "cluster-scale job, not scripted yet; set reconstruct.n_cases to what one machine "
+            "can run (see the config's comment) to go on")
+    metrics = reconstruct_stage.reconstruct(config, out)
+    runs = metrics["runs"]
+    return {"outputs": ["reconstruct/metrics.json"], "runs": runs,
+            "summary": f"{metrics['n_cases']} test cases × {rc.n_samples} draws + the mean, "
+                       f"{runs['ran']} hydro runs ({runs['failed']} failed, "
+                       f"{runs['skipped']} done before), {runs['cpu_s']:.0f} CPU s"}
+
+
 def stage_report(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
     path = report_stage.write_report(config, out)
     return {"outputs": [str(path.relative_to(out))], "summary": f"report: {path}"}
@@ -73,7 +100,7 @@ def stage_report(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
 
 RUNNERS: dict[str, Callable[[StudyConfig, Path, str], dict[str, Any]]] = {
     "generate": stage_generate, "train": stage_train, "evaluate": stage_evaluate,
-    "report": stage_report,
+    "reconstruct": stage_reconstruct, "report": stage_report,
 }
 
 
@@ -126,4 +153,6 @@ def plan(config: StudyConfig, out: Path) -> dict[str, list[list[str]]]:
             "train": train_stage.commands(config, out),
             "evaluate": [["python", "workflows/study.py", "run", config.name, "--out", str(out),
                           "--from", "evaluate"]],
+            "reconstruct": [["python", "workflows/study.py", "run", config.name, "--out",
+                             str(out), "--from", "reconstruct"]],
             "report": [["python", "workflows/study.py", "report", str(out)]]}

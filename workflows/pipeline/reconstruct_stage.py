@@ -1,0 +1,212 @@
+"""Stage `reconstruct`: posterior samples run back through the hydrocode (the paper's density
+reconstruction), so that every reconstructed field obeys the physics.
+
+For each of the first `n_cases` test cases and each radiograph kind (`noisy`: in-population
+noise; `ood`: the out-of-distribution noise the networks never saw):
+
+1. the trained experiment's posterior (`reconstruct.experiment`, default `r2p_noisy`: noisy
+   radiographs at high + low) from that kind's radiographs: `n_samples` draws and their mean
+   (`r2pvae.inference.Posterior`, seeded);
+2. a hydro run of each draw and of the posterior mean at each of the experiment's speeds
+   (`reconstruct_runs`: the dataset's own scene and grid, one process per core, resumable);
+3. at the dataset's last stored time, against the shard's aluminium partial density, the
+   errors of `density_metrics.region_errors` over the whole field and the speed's ROI for
+   three reconstructions:
+   * `posterior_mean` — the run at the posterior mean: one physically admissible field;
+   * `mean_field` — the mean of the draws' runs (the paper's "R2P-VAE mean"; an average of
+     admissible fields, not itself a solution);
+   * `samples` — each draw's run on its own, errors averaged over the draws, ± their standard
+     deviation (the paper's "R2P-VAE samples" column);
+   and the mean of the per-case standard-deviation field (the reconstruction's spread).
+   Every number is averaged over the cases (the paper's "mean L∞" is the case average too).
+
+Writes `OUT/reconstruct/metrics.json` and `reconstruction_<speed>.png` (truth, mean field,
+standard deviation, error of the case with the median whole-field RMSE).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .config import StudyConfig
+from .density_metrics import region_errors
+from .generate_stage import shard_dir
+from .reconstruct_runs import RunTask, load, run_all
+from .train_stage import checkpoint
+
+KINDS = ("noisy", "ood")
+METHODS = ("posterior_mean", "mean_field", "samples")
+METRICS = ("rmse", "mae", "linf")
+
+
+def truth_fields(out: Path, velocities: tuple[str, ...], n_cases: int
+                 ) -> tuple[dict[str, np.ndarray], np.ndarray, np.ndarray]:
+    """({velocity: (n, nz, nr) aluminium density at the last time}, z, r) of the first
+    `n_cases` test cases, in the order `r2pvae.io.read_inputs` reads them."""
+    import h5py
+
+    from r2pvae.data.schema import SPLITS, density_path, read_layout
+
+    fields: dict[str, list[np.ndarray]] = {v: [] for v in velocities}
+    z = r = None
+    for path in sorted(shard_dir(out).glob("*.h5")):
+        with h5py.File(path, "r") as f:
+            layout = read_layout(f)
+            z, r = np.asarray(layout.z), np.asarray(layout.r)
+            rows = np.flatnonzero(np.asarray(f["split"]) == SPLITS.index("test"))
+            for v in velocities:
+                fields[v] += list(np.asarray(f[density_path("aluminum", v)][()][rows, -1]))
+    return {v: np.stack(a[:n_cases]).astype(np.float64) for v, a in fields.items()}, z, r
+
+
+def posterior_draws(out: Path, experiment: str, kind: str, n_cases: int, n_samples: int,
+                    seed: int) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+    """(draws (n_cases, n_samples, 9), truth (n_cases, 9), velocities) from `kind`'s
+    radiographs of the test split."""
+    from r2pvae.inference import Posterior
+    from r2pvae.io import read_inputs
+
+    post = Posterior.from_checkpoint(checkpoint(out, experiment))
+    if post.observable not in ("noisy", "ood", "clean"):
+        raise ValueError(f"reconstruct.experiment: {experiment!r} reads {post.observable!r}; "
+                         "the reconstruction needs an experiment on radiographs")
+    velocities = tuple(post.data.get("velocities") or ("high",))
+    x, truth = read_inputs([str(shard_dir(out))], kind, post.data.get("times"), "test",
+                           velocities)
+    x, truth = x[:n_cases], truth[:n_cases]
+    return post.sample(x, n_samples, seed), truth, velocities
+
+
+def tasks_for(kind: str, draws: np.ndarray) -> list[RunTask]:
+    """One run per draw and one at the posterior mean, for every case."""
+    tasks = []
+    for c, case in enumerate(draws):
+        tasks.append(RunTask(c, kind, "mean", tuple(float(p) for p in case.mean(axis=0))))
+        tasks += [RunTask(c, kind, f"{j:04d}", tuple(float(p) for p in d))
+                  for j, d in enumerate(case)]
+    return tasks
+
+
+def case_errors(mean_run: np.ndarray | None, draws: list[np.ndarray], true: np.ndarray,
+                z: np.ndarray, r: np.ndarray, speed: str) -> dict[str, Any]:
+    """The three reconstructions' errors for one case at one speed (module doc); a method
+    without a successful run is left out."""
+    regions = ("whole", f"roi_{speed}")
+    out: dict[str, Any] = {}
+    if mean_run is not None:
+        out["posterior_mean"] = region_errors(mean_run, true, z, r, regions)
+    if draws:
+        stack = np.stack(draws)
+        out["mean_field"] = region_errors(stack.mean(axis=0), true, z, r, regions)
+        per_draw = [region_errors(d, true, z, r, regions) for d in draws]
+        out["samples"] = {g: {m: float(np.mean([e[g][m] for e in per_draw])) for m in METRICS}
+                          for g in regions}
+        out["samples_sd"] = {g: {m: float(np.std([e[g][m] for e in per_draw])) for m in METRICS}
+                             for g in regions}
+        out["spread"] = float(stack.std(axis=0).mean())
+    return out
+
+
+def average(cases: list[dict[str, Any]]) -> dict[str, Any]:
+    """Case average of every number of `case_errors` (cases missing a method are skipped)."""
+    result: dict[str, Any] = {}
+    for method in (*METHODS, "samples_sd"):
+        having = [c[method] for c in cases if method in c]
+        if having:
+            result[method] = {g: {m: float(np.mean([c[g][m] for c in having])) for m in METRICS}
+                              for g in having[0]}
+    spreads = [c["spread"] for c in cases if "spread" in c]
+    if spreads:
+        result["spread"] = float(np.mean(spreads))
+    result["n_cases"] = len(cases)
+    return result
+
+
+def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[str, Any]:
+    """Draws, runs and metrics of the stage (module doc); writes `metrics.json`."""
+    from datagen.config import load_config
+
+    rc = config.reconstruct
+    target = out / "reconstruct"
+    dataset = load_config(config.dataset.config, config.dataset.set)
+    workers = rc.workers or __import__("datagen.executors", fromlist=["x"]).available_cores()
+    metrics: dict[str, Any] = {"experiment": rc.experiment, "n_samples": rc.n_samples,
+                               "seed": rc.seed, "kinds": {}}
+    target.mkdir(parents=True, exist_ok=True)
+    draws_of, velocities = {}, ()
+    for kind in KINDS:
+        draws, truth, velocities = posterior_draws(out, rc.experiment, kind, rc.n_cases,
+                                                   rc.n_samples, rc.seed)
+        draws_of[kind] = draws
+        np.savez(target / f"draws_{kind}.npz", draws=draws, truth=truth)
+    tasks = [t for kind in KINDS for t in tasks_for(kind, draws_of[kind])]
+    runs = run_all(tasks, target / "runs", dataset, velocities, workers, progress)
+    true, z, r = truth_fields(out, velocities, rc.n_cases)
+    for kind in KINDS:
+        done = {t: load(t, target / "runs") for t in tasks if t.kind == kind}
+        per_speed = {}
+        for speed in velocities:
+            cases = []
+            for c in range(draws_of[kind].shape[0]):
+                good = [(t, fields[speed]) for t, (fields, error) in done.items()
+                        if t.case == c and not error]
+                mean_run = next((f for t, f in good if t.label == "mean"), None)
+                draws = [f for t, f in good if t.label != "mean"]
+                cases.append(case_errors(mean_run, draws, true[speed][c], z, r, speed))
+            per_speed[speed] = average(cases)
+        errors = sorted({e for _, e in done.values() if e})
+        metrics["kinds"][kind] = {"speeds": per_speed,
+                                  "failed_runs": sum(bool(e) for _, e in done.values()),
+                                  "errors": errors[:5]}
+    metrics["runs"] = runs
+    metrics["n_cases"] = int(draws_of[KINDS[0]].shape[0])
+    (target / "metrics.json").write_text(json.dumps(metrics, indent=2))
+    _figures(target, tasks, true, z, r, velocities)
+    return metrics
+
+
+def _figures(target: Path, tasks: list[RunTask], true: dict[str, np.ndarray], z: np.ndarray,
+             r: np.ndarray, velocities: tuple[str, ...]) -> None:
+    """Truth, mean field, standard deviation and error of the median-RMSE case, per speed
+    (in-population noise)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    for speed in velocities:
+        fields = {}
+        for c in range(true[speed].shape[0]):
+            runs = [load(t, target / "runs") for t in tasks
+                    if t.kind == "noisy" and t.case == c and t.label != "mean"]
+            good = [f[speed] for f, e in runs if not e]
+            if good:
+                fields[c] = np.stack(good)
+        if not fields:
+            continue
+        rmse = {c: float(np.sqrt(np.mean((s.mean(0) - true[speed][c]) ** 2)))
+                for c, s in fields.items()}
+        case = sorted(rmse, key=rmse.get)[len(rmse) // 2]
+        mean, sd = fields[case].mean(0), fields[case].std(0)
+        panels = [("truth", true[speed][case], "viridis"), ("mean of the runs", mean, "viridis"),
+                  ("standard deviation", sd, "magma"),
+                  ("mean − truth", mean - true[speed][case], "RdBu_r")]
+        fig, axes = plt.subplots(1, 4, figsize=(10, 6), sharey=True)
+        extent = (r[0], r[-1], z[0], z[-1])
+        for ax, (title, field, cmap) in zip(axes, panels, strict=True):
+            lim = np.abs(field).max() if cmap == "RdBu_r" else None
+            im = ax.imshow(field, origin="lower", extent=extent, aspect="auto", cmap=cmap,
+                           vmin=-lim if lim else None, vmax=lim)
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel("r (cm)")
+            fig.colorbar(im, ax=ax, shrink=0.7, label="g/cm³")
+        axes[0].set_ylabel("z (cm)")
+        fig.suptitle(f"aluminium density from the posterior's hydro runs, {speed} speed, "
+                     f"test case {case} (median RMSE {rmse[case]:.3g} g/cm³)", fontsize=10)
+        fig.tight_layout()
+        fig.savefig(target / f"reconstruction_{speed}.png", dpi=110)
+        plt.close(fig)
