@@ -87,6 +87,14 @@ def test_noisy_and_ood_write_the_papers_metrics(study_out):
             for errors in entry["errors"].values():
                 assert set(errors) == {"rmse", "mae", "linf"}
                 assert errors["mae"] <= errors["rmse"] <= errors["linf"]
+            for region, pooled in entry["errors"].items():
+                # equal cell counts per case: the case mean of the MAE is the pooled MAE; the
+                # mean of per-case RMSEs is at most the pooled RMSE (√ is concave), and the
+                # mean of per-case maxima at most the pooled maximum
+                case = entry["case_mean_errors"][region]
+                assert case["mae"] == pytest.approx(pooled["mae"], rel=1e-12)
+                assert case["rmse"] <= pooled["rmse"] * (1 + 1e-12)
+                assert case["linf"] <= pooled["linf"] * (1 + 1e-12)
 
 
 def test_bad_steel_mode_is_named(study_out):

@@ -72,6 +72,7 @@ def test_every_stage_writes_its_outputs_and_manifest(tiny_study):
     assert "## Experimental design" in report and "## Radiograph inference" in report
     assert "## Density reconstruction through the hydrocode" in report
     assert "(0.0198)" in report  # the paper's R2P-VAE mean RMSE beside ours
+    assert "classical: Tikhonov–Abel inversion" in report
     assert "(0.473)" in report  # the paper's noisy-radiograph r for cs
 
 

@@ -16,9 +16,8 @@ Per radiograph kind (`noisy`: in-population noise, `ood`) and speed, last stored
 4. errors against the aluminium partial density (`density_metrics.region_errors`): the whole
    field and the ROI of that speed, as in the paper's density tables.
 
-`evaluate_baseline(out)` writes `OUT/evaluate/baseline/metrics.json`. The `evaluate` stage is
-meant to call it after the trained experiments (not yet wired: it would change the stage's
-outputs and the tiny end-to-end study test, which needs hydro).
+The `reconstruct` stage runs it (`evaluate_baseline(out, target=OUT/reconstruct/baseline)`)
+and the report sets it beside the hydro reconstructions and the paper's rows.
 """
 
 from __future__ import annotations
@@ -74,7 +73,9 @@ def evaluate_cases(inverse: Any, xi: float, validation: Cases, test: Cases,
                    weights: Sequence[float] = DEFAULT_WEIGHTS,
                    mask: np.ndarray | None = None) -> dict[str, Any]:
     """Weight chosen on `validation` (RMSE over `mask`, or every cell), errors on `test` per
-    region (g/cm³), as a JSON document.
+    region (g/cm³), as a JSON document: `errors` pooled over every cell of every test case,
+    `case_mean_errors` each case's errors averaged over the cases (the paper's tables, and the
+    `reconstruct` stage's).
 
     inverse: a `radiography.inversion.TikhonovAbel` of the grid; xi: ξ_Al (cm²/g).
     """
@@ -83,10 +84,15 @@ def evaluate_cases(inverse: Any, xi: float, validation: Cases, test: Cases,
     cases = zip(areal(validation, xi), validation.truth, strict=True)
     best, val_rmse = choose_weight(inverse, cases, weights, mask)
     pred = inverse.invert(areal(test, xi), best)
+    per_case = [region_errors(p, t, z, r, regions) for p, t in zip(pred, test.truth,
+                                                                   strict=True)]
+    case_mean = {g: {m: float(np.mean([c[g][m] for c in per_case])) for m in per_case[0][g]}
+                 for g in regions}
     return {"weight_cm2": best, "weights_cm2": [float(w) for w in weights],
             "validation_rmse": val_rmse.tolist(), "n_validation": int(validation.truth.shape[0]),
             "n_test": int(test.truth.shape[0]),
-            "errors": region_errors(pred, test.truth, z, r, regions)}
+            "errors": region_errors(pred, test.truth, z, r, regions),
+            "case_mean_errors": case_mean}
 
 
 def read_cases(shards: Sequence[Path], split: str, kind: str, velocity: str,
@@ -146,8 +152,10 @@ def read_cases(shards: Sequence[Path], split: str, kind: str, velocity: str,
 
 def evaluate_baseline(out: Path, kinds: Sequence[str] = ("noisy", "ood"),
                       steel: str = "subtracted", spectrum: str = "20MeV",
-                      weights: Sequence[float] = DEFAULT_WEIGHTS) -> dict[str, Any]:
-    """Every kind × speed of the study's shards; writes `OUT/evaluate/baseline/metrics.json`."""
+                      weights: Sequence[float] = DEFAULT_WEIGHTS,
+                      target: Path | None = None) -> dict[str, Any]:
+    """Every kind × speed of the study's shards; writes `metrics.json` in `target` (default
+    `OUT/evaluate/baseline`; the `reconstruct` stage puts it in `OUT/reconstruct/baseline`)."""
     import h5py
 
     from radiography.inversion import TikhonovAbel
@@ -171,7 +179,7 @@ def evaluate_baseline(out: Path, kinds: Sequence[str] = ("noisy", "ood"),
             result[f"{kind}/{velocity}"] = evaluate_cases(
                 inverse, g["xi_al"], val, test, g["z"], g["r"], regions, weights,
                 roi_mask(g["z"], g["r"], velocity))
-    target = out / "evaluate" / "baseline"
+    target = target or out / "evaluate" / "baseline"
     target.mkdir(parents=True, exist_ok=True)
     (target / "metrics.json").write_text(json.dumps(result, indent=2))
     return result

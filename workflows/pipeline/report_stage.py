@@ -139,6 +139,19 @@ _RECON_LABEL = {"posterior_mean": "run at the posterior mean",
                 "samples": "each draw's run (paper: R2P-VAE samples)"}
 
 
+def _baseline_row(baseline: dict[str, Any], kind: str, speed: str) -> list[str]:
+    """The classical baseline's row (`baseline_stage`): every test case, no learning."""
+    entry = baseline.get(f"{kind}/{speed}")
+    if not entry:
+        return []
+    errors = entry.get("case_mean_errors", entry["errors"])
+    cells = [f"{errors.get(region, {}).get(metric, float('nan')):.3g}"
+             for region in ("whole", f"roi_{speed}") for metric in ("rmse", "mae", "linf")]
+    return [f"| {speed} | classical: Tikhonov–Abel inversion, no learning ({entry['n_test']} "
+            f"cases, λ = {entry['weight_cm2']:.2g} cm² from validation) | "
+            + " | ".join(cells) + " |"]
+
+
 def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
     """The density-error table of `reconstruct_stage`, ours (paper) per speed and noise."""
     path = out / "reconstruct" / "metrics.json"
@@ -148,6 +161,8 @@ def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
     if "skipped" in m:
         return [f"Not run: {m['skipped']}."]
     theirs = paper.get("density_errors", {})
+    path = out / "reconstruct" / "baseline" / "metrics.json"
+    baseline = json.loads(path.read_text()) if path.is_file() else {}
     lines = [f"Aluminium density at the last stored time from hydro runs of the "
              f"`{m['experiment']}` posterior: {m['n_cases']} test cases × {m['n_samples']} "
              "draws and the posterior mean, each run at both speeds (g/cm³, averaged over the "
@@ -181,6 +196,7 @@ def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
                 lines.append(f"| {speed} | {_RECON_LABEL[method]} | " + " | ".join(cells) + " |")
             lines.append(f"| {speed} | spread: mean standard deviation of the runs | "
                          f"{res.get('spread', float('nan')):.3g} | | | | | |")
+            lines += _baseline_row(baseline, kind, speed)
         lines.append("")
     for speed in ("high", "low", "medium"):
         fig = out / "reconstruct" / f"reconstruction_{speed}.png"

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from . import (
+    baseline_stage,
     evaluate_stage,
     generate_stage,
     manifest,
@@ -86,8 +87,11 @@ def stage_reconstruct(config: StudyConfig, out: Path, digest: str) -> dict[str, 
             "cluster-scale job, not scripted yet; set reconstruct.n_cases to what one machine "
             "can run (see the config's comment) to go on")
     metrics = reconstruct_stage.reconstruct(config, out)
+    start = time.perf_counter()
+    baseline_stage.evaluate_baseline(out, target=out / "reconstruct" / "baseline")
     runs = metrics["runs"]
-    return {"outputs": ["reconstruct/metrics.json"], "runs": runs,
+    return {"outputs": ["reconstruct/metrics.json", "reconstruct/baseline/metrics.json"],
+            "runs": runs, "baseline_s": round(time.perf_counter() - start, 1),
             "summary": f"{metrics['n_cases']} test cases × {rc.n_samples} draws + the mean, "
                        f"{runs['ran']} hydro runs ({runs['failed']} failed, "
                        f"{runs['skipped']} done before), {runs['cpu_s']:.0f} CPU s"}
