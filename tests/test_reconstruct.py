@@ -76,7 +76,8 @@ def test_tasks_and_their_files_resume(tmp_path):
 
 
 @pytest.mark.parametrize(("key", "value"), [("n_samples", 1), ("n_cases", -1),
-                                            ("experiment", "d2p_low"), ("colour", 3)])
+                                            ("experiment", "d2p_low"), ("colour", 3),
+                                            ("r2d_net", "unet"), ("r2d_set", 5)])
 def test_a_bad_reconstruct_key_is_named(key, value):
     with pytest.raises(study_config.StudyConfigError, match=rf"reconstruct\.{key}"):
         study_config.load("demo", {f"reconstruct.{key}": value,

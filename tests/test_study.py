@@ -29,6 +29,7 @@ TINY = [
     "-s", "train.experiments=[d2p_high_low, r2p_noisy]", "-s", "train.set.trainer.max_epochs=1",
     "-s", "train.set.trainer.enable_progress_bar=false", "-s", "evaluate.n_posterior=20",
     "-s", "reconstruct.n_cases=2", "-s", "reconstruct.n_samples=2",
+    "-s", "reconstruct.r2d_set={trainer.max_epochs: 1}",
 ]
 
 
@@ -73,6 +74,9 @@ def test_every_stage_writes_its_outputs_and_manifest(tiny_study):
     assert "## Density reconstruction through the hydrocode" in report
     assert "(0.0198)" in report  # the paper's R2P-VAE mean RMSE beside ours
     assert "classical: Tikhonov–Abel inversion" in report
+    r2d = json.loads((out / "reconstruct" / "r2d_net" / "metrics.json").read_text())
+    assert r2d["experiment"] == "r2d_net_cpu" and r2d["kinds"]["ood"]["n_cases"] == 6
+    assert "| R2D-Net `r2d_net_cpu`" in report
     assert "(0.473)" in report  # the paper's noisy-radiograph r for cs
 
 

@@ -24,6 +24,7 @@ reconstruct:                   # the paper's: 1,000 cases × 1,000 draws (+ the 
   n_cases: 1000                # ≈ 11,000 core-hours: a cluster job, refused on one machine
   n_samples: 1000
   seed: 0
+  r2d_net: r2d_net  # the paper's U-Net (64 channels), its own epochs
 report:
   simulator_error: >-
     64 × 488: L1 0.0047 g/cm³ (high speed) and 0.0042 (low) from the 128 × 976 reference at

@@ -14,7 +14,8 @@ train:
   experiments: [d2p_low, ..., r2p_noisy]   # shipped r2pvae configs (the paper's tables)
   set: {trainer.max_epochs: 40}            # r2pvae fit flags applied to every experiment
 evaluate: {n_posterior: 500, seed: 0}
-reconstruct: {experiment: r2p_noisy, n_cases: 10, n_samples: 10, seed: 0, workers: null}
+reconstruct: {experiment: r2p_noisy, n_cases: 10, n_samples: 10, seed: 0, workers: null,
+              r2d_net: r2d_net_cpu, r2d_set: {trainer.max_epochs: 20}}   # null: no R2D-Net
 report: {simulator_error: "...", continuity: "...", domain: "...", scale_note: "..."}
 ```
 """
@@ -43,6 +44,10 @@ EXPERIMENTS: dict[str, tuple[str, str]] = {
     "r2p_clean": ("radiograph", "clean_radiograph"),
     "r2p_noisy": ("radiograph", "noisy_radiograph"),
 }
+
+
+#: the shipped R2D-Net configs: the paper's U-Net, and the same with 16 channels (CPU scales)
+R2D_CONFIGS: tuple[str, ...] = ("r2d_net", "r2d_net_cpu")
 
 
 class StudyConfigError(ValueError):
@@ -76,13 +81,16 @@ class EvaluateStage:
 class ReconstructStage:
     """Posterior draws of `experiment` run back through hydro (`reconstruct_stage`): the first
     `n_cases` test cases (0: no reconstruction), `n_samples` draws each, `workers` processes
-    (None: every core)."""
+    (None: every core); `r2d_net`: the shipped R2D-Net config trained and scored beside them
+    (None: none), with the study's `train.set` flags and then `r2d_set`."""
 
     experiment: str = "r2p_noisy"
     n_cases: int = 10
     n_samples: int = 10
     seed: int = 0
     workers: int | None = None
+    r2d_net: str | None = "r2d_net_cpu"
+    r2d_set: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -168,8 +176,8 @@ def _count(section: Mapping[str, Any], key: str, default: int, least: int) -> in
 
 def _reconstruct_section(section: Mapping[str, Any], experiments: tuple[str, ...]
                          ) -> ReconstructStage:
-    _reject_unknown(section, {"experiment", "n_cases", "n_samples", "seed", "workers"},
-                    "reconstruct.")
+    _reject_unknown(section, {"experiment", "n_cases", "n_samples", "seed", "workers",
+                              "r2d_net", "r2d_set"}, "reconstruct.")
     experiment = section.get("experiment", "r2p_noisy")
     n_cases = _count(section, "n_cases", 10, 0)
     if n_cases and experiment not in experiments:
@@ -180,8 +188,15 @@ def _reconstruct_section(section: Mapping[str, Any], experiments: tuple[str, ...
     workers = section.get("workers")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyConfigError("reconstruct.workers", f"must be null or ≥ 1, got {workers!r}")
+    r2d = section.get("r2d_net", "r2d_net_cpu")
+    if r2d is not None and r2d not in R2D_CONFIGS:
+        raise StudyConfigError("reconstruct.r2d_net",
+                               f"unknown {r2d!r} (known: {', '.join(R2D_CONFIGS)}, or null)")
+    r2d_set = section.get("r2d_set") or {}
+    if not isinstance(r2d_set, Mapping):
+        raise StudyConfigError("reconstruct.r2d_set", f"must be a mapping, got {r2d_set!r}")
     return ReconstructStage(str(experiment), n_cases, _count(section, "n_samples", 10, 2),
-                            _count(section, "seed", 0, 0), workers)
+                            _count(section, "seed", 0, 0), workers, r2d, dict(r2d_set))
 
 
 def resolve_path(name_or_path: str | Path) -> Path:

@@ -152,6 +152,25 @@ def _baseline_row(baseline: dict[str, Any], kind: str, speed: str) -> list[str]:
             + " | ".join(cells) + " |"]
 
 
+def _r2d_row(r2d: dict[str, Any], kind: str, speed: str, paper: dict[str, Any],
+             column: int) -> list[str]:
+    """R2D-Net's row (`r2d_eval`): every test case, radiographs straight to density."""
+    entry = r2d.get("kinds", {}).get(kind)
+    if not entry or speed not in entry["speeds"]:
+        return []
+    errors = entry["speeds"][speed]
+    cells = []
+    for region, suffix in (("whole", ""), (f"roi_{speed}", "_roi")):
+        for metric in ("rmse", "mae", "linf"):
+            text = f"{errors[region][metric]:.3g}"
+            if paper.get(metric + suffix):
+                text += f" ({paper[metric + suffix][column]:.3g})"
+            cells.append(text)
+    return [f"| {speed} | R2D-Net `{r2d['experiment']}` ({entry['n_cases']} cases, "
+            f"{r2d['base_channels']} channels, {r2d['levels']} levels) | "
+            + " | ".join(cells) + " |"]
+
+
 def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
     """The density-error table of `reconstruct_stage`, ours (paper) per speed and noise."""
     path = out / "reconstruct" / "metrics.json"
@@ -163,6 +182,8 @@ def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
     theirs = paper.get("density_errors", {})
     path = out / "reconstruct" / "baseline" / "metrics.json"
     baseline = json.loads(path.read_text()) if path.is_file() else {}
+    path = out / "reconstruct" / "r2d_net" / "metrics.json"
+    r2d = json.loads(path.read_text()) if path.is_file() else {}
     lines = [f"Aluminium density at the last stored time from hydro runs of the "
              f"`{m['experiment']}` posterior: {m['n_cases']} test cases × {m['n_samples']} "
              "draws and the posterior mean, each run at both speeds (g/cm³, averaged over the "
@@ -197,6 +218,7 @@ def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
             lines.append(f"| {speed} | spread: mean standard deviation of the runs | "
                          f"{res.get('spread', float('nan')):.3g} | | | | | |")
             lines += _baseline_row(baseline, kind, speed)
+            lines += _r2d_row(r2d, kind, speed, theirs.get("r2d_net", {}), column)
         lines.append("")
     for speed in ("high", "low", "medium"):
         fig = out / "reconstruct" / f"reconstruction_{speed}.png"

@@ -15,6 +15,7 @@ from . import (
     evaluate_stage,
     generate_stage,
     manifest,
+    r2d_eval,
     reconstruct_stage,
     report_stage,
     train_stage,
@@ -89,9 +90,17 @@ def stage_reconstruct(config: StudyConfig, out: Path, digest: str) -> dict[str, 
     metrics = reconstruct_stage.reconstruct(config, out)
     start = time.perf_counter()
     baseline_stage.evaluate_baseline(out, target=out / "reconstruct" / "baseline")
+    outputs = ["reconstruct/metrics.json", "reconstruct/baseline/metrics.json"]
+    extra = {"baseline_s": round(time.perf_counter() - start, 1)}
+    if rc.r2d_net:
+        info = train_stage.run_experiment(config, out, rc.r2d_net, f"{digest}:{rc.r2d_net}",
+                                          train_stage.count_split(out, "train"), rc.r2d_set)
+        print(f"  train {rc.r2d_net}: {info.get('epochs')} epochs, {info['wall_s']:.0f} s")
+        r2d_eval.evaluate_r2d(out, rc.r2d_net)
+        outputs += [info["checkpoint"], "reconstruct/r2d_net/metrics.json"]
+        extra["r2d_net"] = info
     runs = metrics["runs"]
-    return {"outputs": ["reconstruct/metrics.json", "reconstruct/baseline/metrics.json"],
-            "runs": runs, "baseline_s": round(time.perf_counter() - start, 1),
+    return {"outputs": outputs, "runs": runs, **extra,
             "summary": f"{metrics['n_cases']} test cases × {rc.n_samples} draws + the mean, "
                        f"{runs['ran']} hydro runs ({runs['failed']} failed, "
                        f"{runs['skipped']} done before), {runs['cpu_s']:.0f} CPU s"}

@@ -30,8 +30,10 @@ def _flag(value: Any) -> str:
     return str(value)
 
 
-def fit_command(config: StudyConfig, out: Path, experiment: str) -> list[str]:
-    """The `r2pvae fit` command line of one experiment."""
+def fit_command(config: StudyConfig, out: Path, experiment: str,
+                extra: dict[str, Any] | None = None) -> list[str]:
+    """The `r2pvae fit` command line of one experiment: the study's `train.set` flags, then
+    `extra` (the `reconstruct` stage's R2D-Net flags)."""
     run_dir = out / "train" / experiment
     cmd = [sys.executable, "-m", "r2pvae.cli", "fit", "--config", experiment,
            "--data.paths", str(shard_dir(out)),
@@ -40,7 +42,7 @@ def fit_command(config: StudyConfig, out: Path, experiment: str) -> list[str]:
            "--trainer.logger.init_args.name", "logs",
            "--trainer.logger.init_args.version", "run",
            "--trainer.callbacks+=r2pvae.callbacks.ThroughputLog"]
-    for key, value in config.train.set.items():
+    for key, value in {**config.train.set, **(extra or {})}.items():
         cmd += [f"--{key}", _flag(value)]
     return cmd
 
@@ -72,7 +74,7 @@ def count_split(out: Path, split: str = "train") -> int:
 
 
 def run_experiment(config: StudyConfig, out: Path, experiment: str, digest: str,
-                   n_train: int) -> dict:
+                   n_train: int, extra: dict[str, Any] | None = None) -> dict:
     """Train one experiment (or skip it when its manifest matches); returns its manifest."""
     run_dir = out / "train" / experiment
     key = f"train/{experiment}"
@@ -82,7 +84,7 @@ def run_experiment(config: StudyConfig, out: Path, experiment: str, digest: str,
         shutil.rmtree(run_dir)
     run_dir.mkdir(parents=True)
     start = time.perf_counter()
-    subprocess.run(fit_command(config, out, experiment), check=True)
+    subprocess.run(fit_command(config, out, experiment, extra), check=True)
     wall = time.perf_counter() - start
     ckpt = checkpoint(out, experiment)
     epochs = _epochs(run_dir)

@@ -19,12 +19,16 @@ class R2DModule(pl.LightningModule):
         levels, base_channels, channel_step: U-Net sizes (paper: 5, 64, 64); ``levels="auto"``
             follows the input (`r2pvae.models.blocks.auto_depth`), stored resolved.
         lr, weight_decay: AdamW settings (paper: lr 1e-4, batch 32).
+        lr_schedule: ``constant`` (the paper) or ``cosine`` (decay to 0 over the trainer's
+            total steps, for fixed-length runs), as the σ-VAE's.
     """
 
     def __init__(self, input_shape: tuple[int, int, int], levels: int | str = 5,
                  base_channels: int = 64, channel_step: int = 64, lr: float = 1.0e-4,
-                 weight_decay: float = 1.0e-2):
+                 weight_decay: float = 1.0e-2, lr_schedule: str = "constant"):
         super().__init__()
+        if lr_schedule not in ("constant", "cosine"):
+            raise ValueError(f"lr_schedule: unknown {lr_schedule!r}, expected constant | cosine")
         self.save_hyperparameters()
         levels = resolve_depth(levels, int(input_shape[1]), int(input_shape[2]))
         self.hparams.levels = levels
@@ -54,6 +58,11 @@ class R2DModule(pl.LightningModule):
         """Density in g/cm³."""
         return denormalize_density(self.net(batch["x"]))
 
-    def configure_optimizers(self) -> torch.optim.Optimizer:
-        return torch.optim.AdamW(self.parameters(), lr=self.hparams.lr,
-                                 weight_decay=self.hparams.weight_decay)
+    def configure_optimizers(self):
+        opt = torch.optim.AdamW(self.parameters(), lr=self.hparams.lr,
+                                weight_decay=self.hparams.weight_decay)
+        if self.hparams.get("lr_schedule", "constant") == "constant":
+            return opt
+        total = int(self.trainer.estimated_stepping_batches)
+        sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=max(total, 1))
+        return {"optimizer": opt, "lr_scheduler": {"scheduler": sched, "interval": "step"}}
