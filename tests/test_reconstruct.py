@@ -17,7 +17,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "workflows"))
 
 from pipeline import config as study_config
 from pipeline.reconstruct_runs import RunTask, load, save
-from pipeline.reconstruct_stage import average, case_errors, tasks_for
+from pipeline.reconstruct_stage import (
+    average,
+    box_mask,
+    case_errors,
+    tasks_for,
+    truncated_draws,
+)
 
 Z = np.array([1.5, 2.5, 3.5, 7.0])  # cm: three centres inside the high-speed ROI (1.25-6.0)
 R = np.array([0.2, 0.8, 1.55])      # cm: two inside (0-1.5)
@@ -82,3 +88,47 @@ def test_a_bad_reconstruct_key_is_named(key, value):
     with pytest.raises(study_config.StudyConfigError, match=rf"reconstruct\.{key}"):
         study_config.load("demo", {f"reconstruct.{key}": value,
                                    "train.experiments": ["r2p_noisy"]})
+
+
+def _centre_and_outside():
+    from hydro.scenes.flyer_plate import parameter_box
+    from r2pvae.parameters import PARAMETER_NAMES
+
+    box = parameter_box()
+    centre = np.array([0.5 * sum(box[n]) for n in PARAMETER_NAMES])
+    outside = centre.copy()
+    outside[PARAMETER_NAMES.index("ce")] = box["ce"][1] * 1.01
+    return centre, outside
+
+
+def test_the_box_keeps_its_corners_and_rejects_beyond():
+    from hydro.scenes.flyer_plate import parameter_box
+    from r2pvae.parameters import PARAMETER_NAMES
+
+    box = parameter_box()
+    low = np.array([box[n][0] for n in PARAMETER_NAMES])
+    high = np.array([box[n][1] for n in PARAMETER_NAMES])
+    centre, outside = _centre_and_outside()
+    assert box_mask(np.stack([low, high, centre, outside])).tolist() == [True, True, True, False]
+
+
+def test_truncated_draws_keep_the_first_in_box_draws_and_count_the_rest():
+    """A sampler whose draws alternate inside / outside the box: half are accepted, and each
+    case keeps its first n inside draws in order, from as many rounds as it takes."""
+    centre, outside = _centre_and_outside()
+    calls = []
+
+    def sample(count, seed):
+        calls.append(seed)
+        draws = np.empty((2, count, 9))
+        for c in range(2):
+            for j in range(count):
+                draws[c, j] = centre * (1 + 1e-6 * (seed * 100 + j)) if j % 2 == 0 else outside
+        return draws
+
+    draws, rate = truncated_draws(sample, 3, 2, seed=7)
+    assert calls == [7]  # 2n = 6 draws, 3 inside: one round suffices
+    assert rate == pytest.approx(0.5)
+    assert [d.shape for d in draws] == [(3, 9), (3, 9)]
+    np.testing.assert_allclose(draws[0][1], centre * (1 + 1e-6 * 702))
+    assert box_mask(np.concatenate(draws)).all()

@@ -82,7 +82,8 @@ class ReconstructStage:
     """Posterior draws of `experiment` run back through hydro (`reconstruct_stage`): the first
     `n_cases` test cases (0: no reconstruction), `n_samples` draws each, `workers` processes
     (None: every core); `r2d_net`: the shipped R2D-Net config trained and scored beside them
-    (None: none), with the study's `train.set` flags and then `r2d_set`."""
+    (None: none), with the study's `train.set` flags and then `r2d_set`; `truncate_to_box`:
+    draws outside the prior box rejected (the posterior's support)."""
 
     experiment: str = "r2p_noisy"
     n_cases: int = 10
@@ -91,6 +92,7 @@ class ReconstructStage:
     workers: int | None = None
     r2d_net: str | None = "r2d_net_cpu"
     r2d_set: dict[str, Any] = field(default_factory=dict)
+    truncate_to_box: bool = True
 
 
 @dataclass(frozen=True)
@@ -177,7 +179,7 @@ def _count(section: Mapping[str, Any], key: str, default: int, least: int) -> in
 def _reconstruct_section(section: Mapping[str, Any], experiments: tuple[str, ...]
                          ) -> ReconstructStage:
     _reject_unknown(section, {"experiment", "n_cases", "n_samples", "seed", "workers",
-                              "r2d_net", "r2d_set"}, "reconstruct.")
+                              "r2d_net", "r2d_set", "truncate_to_box"}, "reconstruct.")
     experiment = section.get("experiment", "r2p_noisy")
     n_cases = _count(section, "n_cases", 10, 0)
     if n_cases and experiment not in experiments:
@@ -195,8 +197,13 @@ def _reconstruct_section(section: Mapping[str, Any], experiments: tuple[str, ...
     r2d_set = section.get("r2d_set") or {}
     if not isinstance(r2d_set, Mapping):
         raise StudyConfigError("reconstruct.r2d_set", f"must be a mapping, got {r2d_set!r}")
+    truncate = section.get("truncate_to_box", True)
+    if not isinstance(truncate, bool):
+        raise StudyConfigError("reconstruct.truncate_to_box", f"must be true or false, got "
+                                                              f"{truncate!r}")
     return ReconstructStage(str(experiment), n_cases, _count(section, "n_samples", 10, 2),
-                            _count(section, "seed", 0, 0), workers, r2d, dict(r2d_set))
+                            _count(section, "seed", 0, 0), workers, r2d, dict(r2d_set),
+                            truncate)
 
 
 def resolve_path(name_or_path: str | Path) -> Path:

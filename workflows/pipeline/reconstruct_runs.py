@@ -3,9 +3,9 @@
 One `RunTask` is one parameter vector (a posterior draw, or the posterior mean) of one test
 case and one radiograph kind; its result is the aluminium partial density (g/cm³) at the
 dataset's last stored time at each speed, saved as `runs/<kind>/case<c>_<label>.npz` (written to
-a temporary file, then renamed). `run_all` skips every task whose file exists, so an
-interrupted stage resumes where it stopped; tasks run on the dataset machinery's executors
-(`datagen.executors`: one process per core, or serially).
+a temporary file, then renamed). `run_all` skips every task whose file exists and holds its
+parameters, so an interrupted stage resumes where it stopped; tasks run on the dataset
+machinery's executors (`datagen.executors`: one process per core, or serially).
 """
 
 from __future__ import annotations
@@ -66,6 +66,15 @@ def save(task: RunTask, root: Path, fields: dict, error: str, seconds: float) ->
     tmp.replace(path)
 
 
+def done(task: RunTask, root: Path) -> bool:
+    """Whether `task` has a file holding its own parameters (another draw's is redone)."""
+    path = task.path(root)
+    if not path.is_file():
+        return False
+    with np.load(path) as f:
+        return bool(np.array_equal(f["parameters"], np.asarray(task.parameters)))
+
+
 def load(task: RunTask, root: Path) -> tuple[dict, str]:
     """({velocity: field}, error) of a finished task."""
     with np.load(task.path(root)) as f:
@@ -85,7 +94,7 @@ def run_all(tasks: Iterable[RunTask], root: Path, dataset, velocities: Sequence[
     from tqdm import tqdm
 
     tasks = list(tasks)
-    todo = [t for t in tasks if not t.path(root).is_file()]
+    todo = [t for t in tasks if not done(t, root)]
     fn = functools.partial(_timed, dataset=dataset, velocities=tuple(velocities))
     results = (executors.run_serial(fn, todo) if workers == 1 or len(todo) < 2
                else executors.run_pool(fn, todo, workers))

@@ -6,7 +6,11 @@ noise; `ood`: the out-of-distribution noise the networks never saw):
 
 1. the trained experiment's posterior (`reconstruct.experiment`, default `r2p_noisy`: noisy
    radiographs at high + low) from that kind's radiographs: `n_samples` draws and their mean
-   (`r2pvae.inference.Posterior`, seeded);
+   (`r2pvae.inference.Posterior`, seeded). The prior is uniform on the parameter box
+   (`hydro.scenes.flyer_plate.parameter_box`), so the true posterior is zero outside it:
+   with `truncate_to_box` (the default) draws outside the box are rejected and more are
+   drawn (up to `MAX_ROUNDS` rounds; the acceptance rate is recorded), which also keeps every
+   run inside the parameters the networks were trained on;
 2. a hydro run of each draw and of the posterior mean at each of the experiment's speeds
    (`reconstruct_runs`: the dataset's own scene and grid, one process per core, resumable);
 3. at the dataset's last stored time, against the shard's aluminium partial density, the
@@ -41,6 +45,39 @@ from .train_stage import checkpoint
 KINDS = ("noisy", "ood")
 METHODS = ("posterior_mean", "mean_field", "samples")
 METRICS = ("rmse", "mae", "linf")
+#: rounds of 2 × n_samples draws the box rejection tries per case before keeping fewer
+MAX_ROUNDS = 8
+
+
+def box_mask(theta: np.ndarray) -> np.ndarray:
+    """Which parameter vectors (..., 9), `PARAMETER_NAMES` order, lie in the prior box."""
+    from hydro.scenes.flyer_plate import parameter_box
+    from r2pvae.parameters import PARAMETER_NAMES
+
+    box = parameter_box()
+    inside = np.ones(theta.shape[:-1], dtype=bool)
+    for i, name in enumerate(PARAMETER_NAMES):
+        lo, hi = box[name]
+        inside &= (theta[..., i] >= lo) & (theta[..., i] <= hi)
+    return inside
+
+
+def truncated_draws(sample, n: int, n_cases: int, seed: int) -> tuple[list[np.ndarray], float]:
+    """Per case the first `n` in-box draws of `sample(count, seed)` ((n_cases, count, 9)),
+    drawn in rounds of 2n with seeds seed, seed + 1, ...; (draws, acceptance rate)."""
+    kept: list[list[np.ndarray]] = [[] for _ in range(n_cases)]
+    tried = accepted = 0
+    for k in range(MAX_ROUNDS):
+        batch = sample(2 * n, seed + k)
+        inside = box_mask(batch)
+        tried += inside.size
+        accepted += int(inside.sum())
+        for c in range(n_cases):
+            kept[c] += list(batch[c][inside[c]])
+        if all(len(k_) >= n for k_ in kept):
+            break
+    return [np.asarray(k_[:n]).reshape(-1, batch.shape[-1]) for k_ in kept], \
+        accepted / max(tried, 1)
 
 
 def truth_fields(out: Path, velocities: tuple[str, ...], n_cases: int
@@ -64,9 +101,10 @@ def truth_fields(out: Path, velocities: tuple[str, ...], n_cases: int
 
 
 def posterior_draws(out: Path, experiment: str, kind: str, n_cases: int, n_samples: int,
-                    seed: int) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
-    """(draws (n_cases, n_samples, 9), truth (n_cases, 9), velocities) from `kind`'s
-    radiographs of the test split."""
+                    seed: int, truncate: bool = True
+                    ) -> tuple[list[np.ndarray], np.ndarray, tuple[str, ...], float]:
+    """(draws: per case (≤ n_samples, 9), truth (n_cases, 9), velocities, acceptance rate)
+    from `kind`'s radiographs of the test split (module doc)."""
     from r2pvae.inference import Posterior
     from r2pvae.io import read_inputs
 
@@ -78,13 +116,20 @@ def posterior_draws(out: Path, experiment: str, kind: str, n_cases: int, n_sampl
     x, truth = read_inputs([str(shard_dir(out))], kind, post.data.get("times"), "test",
                            velocities)
     x, truth = x[:n_cases], truth[:n_cases]
-    return post.sample(x, n_samples, seed), truth, velocities
+    if not truncate:
+        return list(post.sample(x, n_samples, seed)), truth, velocities, 1.0
+    draws, rate = truncated_draws(lambda count, s: post.sample(x, count, s), n_samples,
+                                  x.shape[0], seed)
+    return draws, truth, velocities, rate
 
 
-def tasks_for(kind: str, draws: np.ndarray) -> list[RunTask]:
-    """One run per draw and one at the posterior mean, for every case."""
+def tasks_for(kind: str, draws) -> list[RunTask]:
+    """One run per draw and one at the posterior mean, for every case (`draws`: per case an
+    (n, 9) array; a case without draws gets no runs)."""
     tasks = []
     for c, case in enumerate(draws):
+        if len(case) == 0:
+            continue
         tasks.append(RunTask(c, kind, "mean", tuple(float(p) for p in case.mean(axis=0))))
         tasks += [RunTask(c, kind, f"{j:04d}", tuple(float(p) for p in d))
                   for j, d in enumerate(case)]
@@ -137,12 +182,13 @@ def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[s
     metrics: dict[str, Any] = {"experiment": rc.experiment, "n_samples": rc.n_samples,
                                "seed": rc.seed, "kinds": {}}
     target.mkdir(parents=True, exist_ok=True)
-    draws_of, velocities = {}, ()
+    draws_of, velocities, accepted = {}, (), {}
     for kind in KINDS:
-        draws, truth, velocities = posterior_draws(out, rc.experiment, kind, rc.n_cases,
-                                                   rc.n_samples, rc.seed)
+        draws, truth, velocities, accepted[kind] = posterior_draws(
+            out, rc.experiment, kind, rc.n_cases, rc.n_samples, rc.seed, rc.truncate_to_box)
         draws_of[kind] = draws
-        np.savez(target / f"draws_{kind}.npz", draws=draws, truth=truth)
+        np.savez(target / f"draws_{kind}.npz", draws=np.concatenate(draws),
+                 counts=np.array([len(d) for d in draws]), truth=truth)
     tasks = [t for kind in KINDS for t in tasks_for(kind, draws_of[kind])]
     runs = run_all(tasks, target / "runs", dataset, velocities, workers, progress)
     true, z, r = truth_fields(out, velocities, rc.n_cases)
@@ -151,7 +197,7 @@ def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[s
         per_speed = {}
         for speed in velocities:
             cases = []
-            for c in range(draws_of[kind].shape[0]):
+            for c in range(len(draws_of[kind])):
                 good = [(t, fields[speed]) for t, (fields, error) in done.items()
                         if t.case == c and not error]
                 mean_run = next((f for t, f in good if t.label == "mean"), None)
@@ -160,10 +206,13 @@ def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[s
             per_speed[speed] = average(cases)
         errors = sorted({e for _, e in done.values() if e})
         metrics["kinds"][kind] = {"speeds": per_speed,
+                                  "box_acceptance": round(accepted[kind], 4),
+                                  "draws_per_case": [len(d) for d in draws_of[kind]],
                                   "failed_runs": sum(bool(e) for _, e in done.values()),
                                   "errors": errors[:5]}
     metrics["runs"] = runs
-    metrics["n_cases"] = int(draws_of[KINDS[0]].shape[0])
+    metrics["n_cases"] = len(draws_of[KINDS[0]])
+    metrics["truncate_to_box"] = rc.truncate_to_box
     (target / "metrics.json").write_text(json.dumps(metrics, indent=2))
     _figures(target, tasks, true, z, r, velocities)
     return metrics

@@ -194,8 +194,12 @@ def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
         if not block:
             continue
         label = "in-population noise" if kind == "noisy" else "OOD noise"
+        accept = block.get("box_acceptance")
+        truncation = ("" if accept is None or not m.get("truncate_to_box") else
+                      f"; draws outside the prior box rejected, {100 * accept:.0f} % accepted")
         lines += [f"**{label}** ({block['failed_runs']} of the runs failed"
-                  + (f": {block['errors'][0]}" if block.get("errors") else "") + ")", "",
+                  + (f": {block['errors'][0]}" if block.get("errors") else "") + truncation
+                  + ")", "",
                   "| speed | reconstruction | RMSE | MAE | L∞ | RMSE in ROI | MAE in ROI | "
                   "L∞ in ROI |", "|---|---|---|---|---|---|---|---|"]
         for speed, res in block["speeds"].items():
