@@ -77,6 +77,8 @@ def test_every_stage_writes_its_outputs_and_manifest(tiny_study):
     r2d = json.loads((out / "reconstruct" / "r2d_net" / "metrics.json").read_text())
     assert r2d["experiment"] == "r2d_net_cpu" and r2d["kinds"]["ood"]["n_cases"] == 6
     assert "| R2D-Net `r2d_net_cpu`" in report
+    assert (out / "reconstruct" / "r2d_net" / "r2d_high.png").is_file()
+    assert "figures/r2d_high.png" in report and "figures/reconstruction_low.png" in report
     assert "(0.473)" in report  # the paper's noisy-radiograph r for cs
 
 

@@ -51,6 +51,8 @@ def evaluate_r2d(out: Path, name: str, kinds: tuple[str, ...] = ("noisy", "ood")
         "datamodule_hyper_parameters", {})
     module = R2DModule.load_from_checkpoint(path, map_location="cpu")
     velocities = tuple(data.get("velocities") or ("high", "low"))
+    target = out / "reconstruct" / "r2d_net"
+    target.mkdir(parents=True, exist_ok=True)
     times = data.get("times")
     result: dict[str, Any] = {"experiment": name, "checkpoint": str(path.relative_to(out)),
                               "levels": int(module.hparams.levels),
@@ -72,10 +74,55 @@ def evaluate_r2d(out: Path, name: str, kinds: tuple[str, ...] = ("noisy", "ood")
                         for i in range(pred.shape[0])]
             speeds[speed] = {g: {m: float(np.mean([e[g][m] for e in per_case]))
                                  for m in ("rmse", "mae", "linf")} for g in regions}
+        if kind == "noisy":
+            _figures(out, pred, y * DENSITY_SCALE, z, r, velocities, nt)
         result["kinds"][kind] = {"speeds": speeds, "n_cases": int(pred.shape[0]),
                                  "ms_per_case": round(1e3 * (time.perf_counter() - start)
                                                       / max(pred.shape[0], 1), 2)}
-    target = out / "reconstruct" / "r2d_net"
-    target.mkdir(parents=True, exist_ok=True)
     (target / "metrics.json").write_text(json.dumps(result, indent=2))
     return result
+
+
+def _figures(out: Path, pred: np.ndarray, true: np.ndarray, z: np.ndarray, r: np.ndarray,
+             velocities: tuple[str, ...], nt: int) -> None:
+    """For the case the hydro reconstruction's figure shows (`figure_cases` of
+    `reconstruct/metrics.json`): truth, R2D-Net's output and its error, beside the error of
+    the mean of the posterior's hydro runs, `reconstruct/r2d_net/r2d_<speed>.png`."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .reconstruct_runs import RunTask, load
+
+    recon = json.loads((out / "reconstruct" / "metrics.json").read_text())
+    for v, speed in enumerate(velocities):
+        case = recon.get("figure_cases", {}).get(speed)
+        if case is None or case >= pred.shape[0]:
+            continue
+        c = v * nt + nt - 1
+        runs = sorted((out / "reconstruct" / "runs" / "noisy").glob(f"case{case:04d}_[0-9]*.npz"))
+        hydro = [load(RunTask(case, "noisy", p.stem.split("_")[1], ()), out / "reconstruct"
+                      / "runs") for p in runs]
+        good = [f[speed] for f, e in hydro if not e]
+        panels = [("truth", true[case, c], "viridis"), ("R2D-Net", pred[case, c], "viridis"),
+                  ("R2D-Net − truth", pred[case, c] - true[case, c], "RdBu_r")]
+        if good:
+            panels.append(("hydro mean − truth", np.mean(good, axis=0) - true[case, c],
+                           "RdBu_r"))
+        lim = max(np.abs(p[1]).max() for p in panels if p[2] == "RdBu_r")
+        fig, axes = plt.subplots(1, len(panels), figsize=(2.5 * len(panels), 6), sharey=True)
+        extent = (r[0], r[-1], z[0], z[-1])
+        for ax, (title, field, cmap) in zip(axes, panels, strict=True):
+            diverging = cmap == "RdBu_r"
+            im = ax.imshow(field, origin="lower", extent=extent, aspect="auto", cmap=cmap,
+                           vmin=-lim if diverging else None, vmax=lim if diverging else None)
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel("r (cm)")
+            fig.colorbar(im, ax=ax, shrink=0.7, label="g/cm³")
+        axes[0].set_ylabel("z (cm)")
+        fig.suptitle(f"R2D-Net beside the hydro reconstruction, {speed} speed, test case "
+                     f"{case}, noisy radiographs", fontsize=10)
+        fig.tight_layout()
+        fig.savefig(out / "reconstruct" / "r2d_net" / f"r2d_{speed}.png", dpi=110)
+        plt.close(fig)

@@ -213,20 +213,21 @@ def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[s
     metrics["runs"] = runs
     metrics["n_cases"] = len(draws_of[KINDS[0]])
     metrics["truncate_to_box"] = rc.truncate_to_box
+    metrics["figure_cases"] = _figures(target, tasks, true, z, r, velocities)
     (target / "metrics.json").write_text(json.dumps(metrics, indent=2))
-    _figures(target, tasks, true, z, r, velocities)
     return metrics
 
 
 def _figures(target: Path, tasks: list[RunTask], true: dict[str, np.ndarray], z: np.ndarray,
-             r: np.ndarray, velocities: tuple[str, ...]) -> None:
+             r: np.ndarray, velocities: tuple[str, ...]) -> dict[str, int]:
     """Truth, mean field, standard deviation and error of the median-RMSE case, per speed
-    (in-population noise)."""
+    (in-population noise); returns {speed: the case shown}."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    shown = {}
     for speed in velocities:
         fields = {}
         for c in range(true[speed].shape[0]):
@@ -240,6 +241,7 @@ def _figures(target: Path, tasks: list[RunTask], true: dict[str, np.ndarray], z:
         rmse = {c: float(np.sqrt(np.mean((s.mean(0) - true[speed][c]) ** 2)))
                 for c, s in fields.items()}
         case = sorted(rmse, key=rmse.get)[len(rmse) // 2]
+        shown[speed] = int(case)
         mean, sd = fields[case].mean(0), fields[case].std(0)
         panels = [("truth", true[speed][case], "viridis"), ("mean of the runs", mean, "viridis"),
                   ("standard deviation", sd, "magma"),
@@ -259,3 +261,4 @@ def _figures(target: Path, tasks: list[RunTask], true: dict[str, np.ndarray], z:
         fig.tight_layout()
         fig.savefig(target / f"reconstruction_{speed}.png", dpi=110)
         plt.close(fig)
+    return shown

@@ -224,12 +224,15 @@ def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
             lines += _baseline_row(baseline, kind, speed)
             lines += _r2d_row(r2d, kind, speed, theirs.get("r2d_net", {}), column)
         lines.append("")
-    for speed in ("high", "low", "medium"):
-        fig = out / "reconstruct" / f"reconstruction_{speed}.png"
+    figures = [out / "reconstruct" / f"reconstruction_{speed}.png"
+               for speed in ("high", "low", "medium")]
+    figures += [out / "reconstruct" / "r2d_net" / f"r2d_{speed}.png"
+                for speed in ("high", "low", "medium")]
+    for fig in figures:
         if fig.is_file():
             (out / "report" / "figures").mkdir(parents=True, exist_ok=True)
             shutil.copyfile(fig, out / "report" / "figures" / fig.name)
-            lines += [f"![reconstruction {speed}](figures/{fig.name})", ""]
+            lines += [f"![{fig.stem.replace('_', ' ')}](figures/{fig.name})", ""]
     return lines
 
 
