@@ -113,10 +113,11 @@ def _figures(out: Path, pred: np.ndarray, true: np.ndarray, z: np.ndarray, r: np
         lim = max(np.abs(p[1]).max() for p in panels if p[2] == "RdBu_r")
         fig, axes = plt.subplots(1, len(panels), figsize=(2.5 * len(panels), 6), sharey=True)
         extent = (r[0], r[-1], z[0], z[-1])
+        top = float(true[case, c].max())
         for ax, (title, field, cmap) in zip(axes, panels, strict=True):
-            diverging = cmap == "RdBu_r"
+            diverging = cmap == "RdBu_r"  # densities on the truth's scale, errors symmetric
             im = ax.imshow(field, origin="lower", extent=extent, aspect="auto", cmap=cmap,
-                           vmin=-lim if diverging else None, vmax=lim if diverging else None)
+                           vmin=-lim if diverging else 0.0, vmax=lim if diverging else top)
             ax.set_title(title, fontsize=9)
             ax.set_xlabel("r (cm)")
             fig.colorbar(im, ax=ax, shrink=0.7, label="g/cm³")
