@@ -36,8 +36,8 @@ reconstruct:                   # 50 cases × (20 draws + the mean) × 2 noise ki
   n_cases: 50                  # ≈ 25 CPU min, 13 min on two cores
   n_samples: 20
   seed: 0
-  r2d_net: r2d_net_cpu  # the CPU-sized U-Net (16 channels)
-  r2d_set: {trainer.max_epochs: 20}
+  r2d_net: r2d_net_cpu  # the CPU-sized U-Net (16 channels): ~3 min per epoch here
+  r2d_set: {trainer.max_epochs: 10}
 report:
   simulator_error: >-
     16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.017 g/cm³ (high
@@ -65,4 +65,4 @@ report:
       depth rule of r2pvae.models.blocks.auto_depth"
     - "our own open hydrocode, not CTH"
     - "R2D-Net with 16 channels at its first level and 16 more per level (r2d_net_cpu) and
-      20 epochs, instead of the paper's 64 and 64 trained to early stopping on a GPU"
+      10 epochs, instead of the paper's 64 and 64 trained to early stopping on a GPU"
