@@ -32,8 +32,8 @@ reconstruct:                   # posterior draws back through hydro at both spee
   n_cases: 10                  # each at 8 × 61 (both speeds), under a minute on two cores
   n_samples: 10
   seed: 0
-  r2d_net: r2d_net_cpu  # the CPU-sized U-Net (16 channels), ~2 min here
-  r2d_set: {trainer.max_epochs: 20}
+  r2d_net: r2d_net_cpu  # the CPU-sized U-Net (16 channels), ~40 s here
+  r2d_set: {trainer.max_epochs: 5}
 report:
   simulator_error: >-
     at 8 × 61 the solver's aluminium density at 12 µs lies further from the 128 × 976
@@ -65,4 +65,4 @@ report:
       little in 60 epochs (measured on the demo's own shards)"
     - "our own open hydrocode, not CTH"
     - "R2D-Net with 16 channels at its first level and 16 more per level (r2d_net_cpu) and
-      20 epochs, instead of the paper's 64 and 64 trained to early stopping on a GPU"
+      5 epochs, instead of the paper's 64 and 64 trained to early stopping on a GPU"
