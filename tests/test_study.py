@@ -79,6 +79,9 @@ def test_every_stage_writes_its_outputs_and_manifest(tiny_study):
     assert "| R2D-Net `r2d_net_cpu`" in report
     assert (out / "reconstruct" / "r2d_net" / "r2d_high.png").is_file()
     assert "figures/r2d_high.png" in report and "figures/reconstruction_low.png" in report
+    ood = json.loads((out / "reconstruct" / "ood" / "metrics.json").read_text())
+    assert 0.0 <= ood["auc"] <= 1.0 and ood["n_test"] == 6
+    assert "## Out-of-distribution flag" in report
     assert "(0.473)" in report  # the paper's noisy-radiograph r for cs
 
 

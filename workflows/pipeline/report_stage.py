@@ -171,6 +171,29 @@ def _r2d_row(r2d: dict[str, Any], kind: str, speed: str, paper: dict[str, Any],
             + " | ".join(cells) + " |"]
 
 
+def _ood_lines(out: Path) -> list[str]:
+    """The out-of-distribution flag (`ood_flag`): its ROC on the test split."""
+    path = out / "reconstruct" / "ood" / "metrics.json"
+    if not path.is_file():
+        return ["Not run."]
+    m = json.loads(path.read_text())
+    figure = out / "reconstruct" / "ood" / "ood.png"
+    lines = [f"Squared Mahalanobis distance of the `{m['experiment']}` image embedding "
+             f"({m['embedding_dim']} numbers) from the Gaussian of its {m['n_train']} training "
+             f"cases (`pipeline/ood_flag.py`); {m['n_test']} test cases with in-population "
+             "noise (negatives) against the same cases with OOD noise (positives).", "",
+             "| ROC area | TPR at FPR ≤ 5 % | threshold d² | median d², in-population | "
+             "median d², OOD |", "|---|---|---|---|---|",
+             f"| {m['auc']:.3f} | {m['tpr_at_fpr']:.3f} (FPR {m['fpr_used']:.3f}) | "
+             f"{m['threshold']:.4g} | {m['median_d2']['noisy']:.4g} | "
+             f"{m['median_d2']['ood']:.4g} |", ""]
+    if figure.is_file():
+        (out / "report" / "figures").mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(figure, out / "report" / "figures" / "ood.png")
+        lines += ["![ood flag](figures/ood.png)", ""]
+    return lines
+
+
 def _reconstruction_lines(out: Path, paper: dict[str, Any]) -> list[str]:
     """The density-error table of `reconstruct_stage`, ours (paper) per speed and noise."""
     path = out / "reconstruct" / "metrics.json"
@@ -285,6 +308,7 @@ def write_report(config: StudyConfig, out: Path) -> Path:
                       names, ".3g"),
               "", "## Density reconstruction through the hydrocode", "",
               *_reconstruction_lines(out, paper),
+              "", "## Out-of-distribution flag (beyond the paper)", "", *_ood_lines(out),
               "", "## Calibration", "",
               "Central-interval coverage pooled over the nine parameters; a calibrated "
               "posterior lies inside the 95% binomial band. SBC: parameters whose rank "

@@ -15,6 +15,7 @@ from . import (
     evaluate_stage,
     generate_stage,
     manifest,
+    ood_flag,
     r2d_eval,
     reconstruct_stage,
     report_stage,
@@ -99,6 +100,9 @@ def stage_reconstruct(config: StudyConfig, out: Path, digest: str) -> dict[str, 
         r2d_eval.evaluate_r2d(out, rc.r2d_net)
         outputs += [info["checkpoint"], "reconstruct/r2d_net/metrics.json"]
         extra["r2d_net"] = info
+    flag = ood_flag.evaluate_ood(out, rc.experiment)
+    outputs.append("reconstruct/ood/metrics.json")
+    extra["ood_auc"] = round(flag["auc"], 4)
     runs = metrics["runs"]
     return {"outputs": outputs, "runs": runs, **extra,
             "summary": f"{metrics['n_cases']} test cases × {rc.n_samples} draws + the mean, "
