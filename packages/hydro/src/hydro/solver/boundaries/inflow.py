@@ -15,7 +15,7 @@ gives a constant state (`constant_profile`); a flow that is steady only in the f
 solution, like the convergent pre-shock flow of cylindrical Noh (ρ = ρ0 (1 + u0 t/r)), needs a
 time-dependent one. A built-in scene provides it through its module: `hydro.scenes.<name>`
 defining ``inflow_profiles(scene) -> {side: profile}`` (see `hydro.scenes.noh_cylindrical`);
-`Simulation(..., inflow=...)` overrides the lookup.
+`SingleMaterialSimulation(..., inflow=...)` overrides the lookup.
 
 The state is evaluated at the start of each step (t^n). The time step also sees the ghost
 cells' crossing times, so an inflow faster than the gas inside cannot sweep more than a cell.
