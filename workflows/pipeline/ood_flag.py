@@ -15,13 +15,13 @@ rate, with the threshold that gives it. Writes `OUT/reconstruct/ood/metrics.json
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from .generate_stage import shard_dir
+from .manifest import write_json
 from .train_stage import checkpoint
 
 #: covariance shrinkage toward the mean eigenvalue (fraction of tr(Σ)/D on the diagonal)
@@ -92,7 +92,7 @@ def evaluate_ood(out: Path, experiment: str) -> dict[str, Any]:
               **{k: v for k, v in curve.items() if k not in ("fpr", "tpr")}}
     target = out / "reconstruct" / "ood"
     target.mkdir(parents=True, exist_ok=True)
-    (target / "metrics.json").write_text(json.dumps(result, indent=2))
+    write_json(target / "metrics.json", result)
     _figure(target / "ood.png", scores, curve, result)
     return result
 

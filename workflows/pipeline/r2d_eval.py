@@ -20,6 +20,7 @@ import numpy as np
 
 from .density_metrics import region_errors
 from .generate_stage import shard_dir
+from .manifest import write_json
 from .train_stage import checkpoint
 
 
@@ -79,7 +80,7 @@ def evaluate_r2d(out: Path, name: str, kinds: tuple[str, ...] = ("noisy", "ood")
         result["kinds"][kind] = {"speeds": speeds, "n_cases": int(pred.shape[0]),
                                  "ms_per_case": round(1e3 * (time.perf_counter() - start)
                                                       / max(pred.shape[0], 1), 2)}
-    (target / "metrics.json").write_text(json.dumps(result, indent=2))
+    write_json(target / "metrics.json", result)
     return result
 
 

@@ -30,7 +30,6 @@ standard deviation, error of the case with the median whole-field RMSE).
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +38,7 @@ import numpy as np
 from .config import StudyConfig
 from .density_metrics import region_errors
 from .generate_stage import shard_dir
+from .manifest import write_json
 from .reconstruct_runs import RunTask, load, run_all
 from .train_stage import checkpoint
 
@@ -174,11 +174,12 @@ def average(cases: list[dict[str, Any]]) -> dict[str, Any]:
 def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[str, Any]:
     """Draws, runs and metrics of the stage (module doc); writes `metrics.json`."""
     from datagen.config import load_config
+    from datagen.executors import available_cores
 
     rc = config.reconstruct
     target = out / "reconstruct"
     dataset = load_config(config.dataset.config, config.dataset.set)
-    workers = rc.workers or __import__("datagen.executors", fromlist=["x"]).available_cores()
+    workers = rc.workers or available_cores()
     metrics: dict[str, Any] = {"experiment": rc.experiment, "n_samples": rc.n_samples,
                                "seed": rc.seed, "kinds": {}}
     target.mkdir(parents=True, exist_ok=True)
@@ -214,7 +215,7 @@ def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[s
     metrics["n_cases"] = len(draws_of[KINDS[0]])
     metrics["truncate_to_box"] = rc.truncate_to_box
     metrics["figure_cases"] = _figures(target, tasks, true, z, r, velocities)
-    (target / "metrics.json").write_text(json.dumps(metrics, indent=2))
+    write_json(target / "metrics.json", metrics)
     return metrics
 
 
