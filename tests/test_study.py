@@ -210,3 +210,80 @@ def test_study_overrides_read_numbers_as_written():
         ["dataset.set.sampling.box.ce=[1.6e5, 4.9e5]", "evaluate.n_posterior=1e2"]))
     assert config.dataset.set["sampling.box.ce"] == [1.6e5, 4.9e5]
     assert config.evaluate.n_posterior == 100
+
+
+def _camera(t: np.ndarray, x: np.ndarray, z: np.ndarray, margin: tuple[int, int] = (7, 5)):
+    """A camera image of model transmission t (nz, 2 nr) at half the model pixel (each model
+    pixel four camera pixels), `margin` (columns, rows) of open beam around it, and the
+    geometry that puts the model grid back on it: (image, axis_column, z0_row, pitch)."""
+    dx, dz = x[1] - x[0], z[1] - z[0]
+    assert abs(dx - dz) < 1e-12  # square model pixels: one camera pitch for both
+    step = dx / 2
+    image = np.ones((2 * t.shape[0] + 2 * margin[1], 2 * t.shape[1] + 2 * margin[0]))
+    image[margin[1]:margin[1] + 2 * t.shape[0], margin[0]:margin[0] + 2 * t.shape[1]] = \
+        np.kron(t[::-1], np.ones((2, 2)))  # row 0 at the top: z grows upward
+    # column k's centre is (k - axis) step: the first model edge x[0] - dx/2 at k = margin - 0.5
+    axis = margin[0] - 0.5 - (x[0] - dx / 2) / step
+    # row m's centre is (z0 - m) step (z up): the top model edge z[-1] + dz/2 at m = margin - 0.5
+    z0 = margin[1] - 0.5 + (z[-1] + dz / 2) / step
+    return image, axis, z0, step
+
+
+def test_a_registered_measured_pair_gives_the_ideal_pair_s_posterior(tiny_study, tmp_path):
+    """Test case 0's noisy pair as a camera would record it: half the pixel pitch, the axis
+    off the image centre, a flat field and a dark level, and (second run) a mask over 2 % of
+    the pixels. Registered back, the transmission is the stored one to round-off and the
+    posterior is the ideal pair's; with the mask, within a tenth of its width."""
+    import h5py
+    from pipeline.infer import infer, model_grid, register
+
+    out, _ = tiny_study
+    config = study_config.load("demo", _overrides())
+    grid = model_grid(out)
+    shard = sorted((out / "generate" / "data" / "shards").glob("*.h5"))[0]
+    with h5py.File(shard, "r") as f:
+        row = int(np.flatnonzero(np.asarray(f["split"]) == 2)[0])  # a test case
+        frames = {v: np.asarray(f[f"radiograph/noisy/{v}"][row, -1], np.float64)
+                  for v in ("high", "low")}
+    rng = np.random.default_rng(3)
+    ideal, measured, masked = {}, {}, {}
+    for v, t in frames.items():
+        image, axis, z0, step = _camera(t, grid["x"], grid["z"])
+        flat = 0.8 + 0.4 * rng.random(image.shape)
+        dark = np.full(image.shape, 0.05)
+        raw = dark + image * (flat - dark)
+        mask = (rng.random(image.shape) > 0.02).astype(float)
+        geometry = {"pixel_pitch": step, "magnification": 1.0, "axis_column": axis,
+                    "z0_row": z0}
+        measured[v] = {"image": raw, "flat": flat, "dark": dark, **geometry}
+        masked[v] = {**measured[v], "mask": mask}
+        ideal[v] = {"image": image, **geometry}
+    back = register(measured, grid)
+    for v, t in frames.items():
+        np.testing.assert_allclose(back[v], t, rtol=1e-12, atol=1e-12)
+    runs = {}
+    for name, images in (("ideal", ideal), ("measured", measured), ("masked", masked)):
+        runs[name] = infer(config, out, images, tmp_path / name, n=200, runs=0)
+    sd = np.asarray(runs["ideal"]["sd"])
+    for name, tol in (("measured", 1e-6), ("masked", 0.1)):
+        gap = np.abs(np.asarray(runs[name]["mean"]) - np.asarray(runs["ideal"]["mean"]))
+        assert np.all(gap <= tol * sd), (name, gap / sd)
+    assert runs["masked"]["filled_fraction"] > 0.0 == runs["measured"]["filled_fraction"]
+    assert (tmp_path / "masked" / "report.md").is_file()
+    for v in ("high", "low"):
+        np.save(tmp_path / f"{v}.npy", masked[v]["image"])
+        np.save(tmp_path / f"{v}_flat.npy", masked[v]["flat"])
+        np.save(tmp_path / f"{v}_mask.npy", masked[v]["mask"])
+    g = masked["high"]
+    cli = _study("infer", str(out), "--dir", str(tmp_path / "cli"), "--n", "50", "--runs", "1",
+                 "--pixel-pitch", str(g["pixel_pitch"]), "--axis-column", str(g["axis_column"]),
+                 "--z0-row", str(g["z0_row"]),
+                 *[a for v in ("high", "low") for a in (
+                     f"--{v}", str(tmp_path / f"{v}.npy"),
+                     f"--flat-{v}", str(tmp_path / f"{v}_flat.npy"),
+                     f"--mask-{v}", str(tmp_path / f"{v}_mask.npy"))])
+    assert cli.returncode == 0, cli.stderr[-2000:]
+    written = json.loads((tmp_path / "cli" / "posterior.json").read_text())
+    assert written["reconstruction"] == {"runs": 2, "failed": 0}
+    with np.load(tmp_path / "cli" / "reconstruction.npz") as f:
+        assert f["posterior_mean_run_high"].shape == (len(grid["z"]), len(grid["x"]) // 2)

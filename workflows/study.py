@@ -6,6 +6,8 @@
     python workflows/study.py run demo --out out/demo --from evaluate   # redo from a stage
     python workflows/study.py plan paper --out /scratch/study  # print every stage's commands
     python workflows/study.py report out/demo                  # rewrite the report
+    python workflows/study.py infer out/demo --high H.tif --low L.tif --pixel-pitch 0.01 \
+        --axis-column 512 --z0-row 1200 --dir out/mine       # a measured pair (see --help)
 
 `CONFIG` is `demo`, `study`, `paper` (configs/study_<name>.yaml) or a .yaml file; `-s
 key=value` overrides a dotted key (`-s dataset.set.n_samples=200 -s evaluate.n_posterior=100`).
@@ -48,7 +50,46 @@ def _parser() -> argparse.ArgumentParser:
                            help="redo this stage and every one after it")
     report = sub.add_parser("report", help="rewrite OUT/report/report.md from saved outputs")
     report.add_argument("out", type=Path)
+    infer = sub.add_parser("infer", help="posterior, OOD score and hydro reconstruction of "
+                                         "a measured radiograph pair, with OUT's models")
+    infer.add_argument("out", type=Path, help="a finished study directory")
+    infer.add_argument("--dir", required=True, type=Path, help="where to write the results")
+    for speed in ("high", "low", "medium"):
+        infer.add_argument(f"--{speed}", type=Path, help=f"the {speed}-speed frame (TIFF/PNG/NPY)")
+        for part in ("flat", "dark", "mask"):
+            infer.add_argument(f"--{part}-{speed}", type=Path, default=None)
+        infer.add_argument(f"--speed-{speed}", type=float, default=None,
+                           help="the measured impact speed, cm/s (default the scene's)")
+    infer.add_argument("--pixel-pitch", type=float, required=True, help="cm at the detector")
+    infer.add_argument("--magnification", type=float, default=1.0)
+    infer.add_argument("--axis-column", type=float, required=True,
+                       help="camera column (pixel centres 0, 1, ...) of the axis")
+    infer.add_argument("--z0-row", type=float, required=True, help="camera row of z = 0")
+    infer.add_argument("--n", type=int, default=500, help="posterior draws")
+    infer.add_argument("--runs", type=int, default=10, help="draws run through hydro")
+    infer.add_argument("--seed", type=int, default=0)
     return parser
+
+
+def _infer(args: argparse.Namespace) -> int:
+    from pipeline.infer import infer
+
+    images, speeds = {}, {}
+    for speed in ("high", "low", "medium"):
+        image = getattr(args, speed)
+        if image is None:
+            continue
+        images[speed] = {"image": image, "pixel_pitch": args.pixel_pitch,
+                         "magnification": args.magnification, "axis_column": args.axis_column,
+                         "z0_row": args.z0_row, **{part: getattr(args, f"{part}_{speed}")
+                                                   for part in ("flat", "dark", "mask")}}
+        if getattr(args, f"speed_{speed}") is not None:
+            speeds[speed] = getattr(args, f"speed_{speed}")
+    result = infer(_load_saved(args.out), args.out, images, args.dir, args.n, args.runs,
+                   args.seed, speeds)
+    print(f"infer: {result['n_draws']} draws, OOD score above {result['ood_percentile']:.0f} % "
+          f"of the test cases; report: {args.dir / 'report.md'}")
+    return 0
 
 
 def _save_config(out: Path, args: argparse.Namespace) -> None:
@@ -74,6 +115,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "report":
             print(f"report: {write_report(_load_saved(args.out), args.out)}")
             return 0
+        if args.command == "infer":
+            return _infer(args)
         config = study_config.load(args.config, parse_overrides(args.set))
         if args.command == "plan":
             for stage, commands in runner.plan(config, args.out).items():
