@@ -12,11 +12,13 @@ PAPER_MODELS = {"d2p_low", "d2p_medium", "d2p_high", "d2p_high_time_series", "d2
                 "d2p_high_low", "r2p_clean", "r2p_noisy", "r2d_net"}
 #: the per-parameter estimators on the R2P-VAE's data (r2pvae README, "Estimators")
 ESTIMATOR_CONFIGS = {"r2p_noisy_flow", "r2p_noisy_sigma_per_param"}
+#: sized for a machine without a GPU (the study scales): the paper's U-Net, 16 channels
+CPU_CONFIGS = {"r2d_net_cpu"}
 
 
 def test_every_paper_model_has_a_shipped_config(capsys):
-    assert set(shipped_configs()) == PAPER_MODELS | ESTIMATOR_CONFIGS
-    for name in PAPER_MODELS | ESTIMATOR_CONFIGS:
+    assert set(shipped_configs()) == PAPER_MODELS | ESTIMATOR_CONFIGS | CPU_CONFIGS
+    for name in PAPER_MODELS | ESTIMATOR_CONFIGS | CPU_CONFIGS:
         with pytest.raises(SystemExit) as exit_info:
             main(["fit", "--config", name, "--print_config"])
         assert exit_info.value.code in (0, None)
