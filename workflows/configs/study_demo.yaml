@@ -24,6 +24,13 @@ train:
     data.num_workers: 0
     data.batch_size: 64
     trainer.enable_progress_bar: true
+estimators:                    # issue 17 item 4 in small: one seed, one fresh noise draw
+  experiments: [r2p_noisy, r2p_noisy_sigma_per_param, r2p_noisy_flow]
+  seeds: [0]
+  noise_draws: 1
+  set:
+    trainer.max_epochs: 10
+  bound: null                  # the bound file is for 16 × 122 (study), not this grid
 evaluate:
   n_posterior: 500
   seed: 0

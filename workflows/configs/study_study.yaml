@@ -28,6 +28,18 @@ train:
     model.init_args.lr_schedule: cosine
     data.num_workers: 0        # the split is held in memory; loader processes only cost
     data.batch_size: 64
+estimators:                    # issue 17 item 4: every estimator on noisy high + low, vs the bound
+  experiments: [r2p_noisy, r2p_noisy_sigma_per_param, r2p_noisy_flow]
+  seeds: [0]                   # add seeds for an ensemble: only the new runs are trained
+  # The study's r2p_noisy learned the stored noise by heart (training MSE 0.98 -> 0.28 while the
+  # validation MSE rose from 0.91 at epoch 17 to 1.34 at 60; its logs), so more epochs alone
+  # would not help: every estimator trains on 4 fresh draws of the in-population noise per
+  # training sample beside the stored one (pipeline/noise_bank.py), 20 epochs of 5 x 4,000
+  # rows = 100 passes over each parameter vector (60 before), cosine decay from 1e-3 (train.set).
+  noise_draws: 4
+  set:
+    trainer.max_epochs: 20
+  bound: docs/study/estimator_bound.json   # python workflows/estimator_bound.py --lhs 4
 evaluate:
   n_posterior: 1000
   seed: 0
@@ -49,6 +61,12 @@ report:
     RMS in the high-speed ROI and 0.006 in the low-speed one (64 × 488;
     packages/hydro/docs/flyer_plate.md "The domain's edge")
   scale_note: every stage resumable; wall times and load beside each stage below
+  bound_note: >-
+    the bound's sensitivities come from the solver of this study (16 × 122), which does not
+    yet meet the continuity issue's bound at the high speed: its central differences do not
+    converge with the step for most parameters there (docs/information_limit.md "Result 1"),
+    so every CRB here is indicative (a factor ~2, ~7 for n), and the CRB moves by more than
+    ten times from one point of the box to another (the range column)
   differences:
     - "grid 16 × 122 (0.1 cm cells) instead of 64 × 488: fronts span fewer cells, so the
       parameters that move them by little (cs, s, n) are harder to see than in the paper"

@@ -13,6 +13,12 @@ dataset:
 train:
   experiments: [d2p_low, ..., r2p_noisy]   # shipped r2pvae configs (the paper's tables)
   set: {trainer.max_epochs: 40}            # r2pvae fit flags applied to every experiment
+estimators:                            # optional: the estimator tables (pipeline/estimators.py)
+  experiments: [r2p_noisy, r2p_noisy_sigma_per_param, r2p_noisy_flow]   # shipped configs
+  seeds: [0, 1, 2]                     # one model per seed; several: also their ensemble
+  noise_draws: 4                       # fresh noise draws per training sample (0: stored only)
+  set: {trainer.max_epochs: 20}        # r2pvae fit flags of every estimator (beside train.set)
+  bound: docs/study/estimator_bound.json   # workflows/estimator_bound.py's output, or null
 evaluate: {n_posterior: 500, seed: 0}
 report: {simulator_error: "...", continuity: "...", domain: "...", scale_note: "..."}
 ```
@@ -29,6 +35,7 @@ from typing import Any
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 STAGES = ("generate", "train", "evaluate", "report")
+REPO = CONFIG_DIR.parent.parent
 
 #: the experiments of the paper's two inference tables: experiment (a shipped r2pvae config)
 #: → (table, row). The radiograph table's "density" row is the design table's high + low.
@@ -66,6 +73,26 @@ class TrainStage:
 
 
 @dataclass(frozen=True)
+class EstimatorStage:
+    """The estimators of the tables of issue 17 item 4: each shipped r2pvae config of
+    `experiments`, trained once per seed on the study's shards (plus `noise_draws` fresh noise
+    draws of every training sample), with the study's `train.set` and then this `set`."""
+
+    experiments: tuple[str, ...] = ()
+    seeds: tuple[int, ...] = (0,)
+    noise_draws: int = 0
+    set: dict[str, Any] = field(default_factory=dict)
+    bound: str | None = None
+
+    def bound_path(self) -> Path | None:
+        """The bound file (a relative path is taken from the repository root)."""
+        if not self.bound:
+            return None
+        path = Path(self.bound)
+        return path if path.is_absolute() else REPO / path
+
+
+@dataclass(frozen=True)
 class EvaluateStage:
     n_posterior: int = 1000
     seed: int = 0
@@ -79,6 +106,7 @@ class StudyConfig:
     train: TrainStage
     evaluate: EvaluateStage
     report: dict[str, Any] = field(default_factory=dict)
+    estimators: EstimatorStage = field(default_factory=EstimatorStage)
 
     def section(self, stage: str) -> dict[str, Any]:
         """The config section a stage depends on (plain JSON types)."""
@@ -87,10 +115,32 @@ class StudyConfig:
         return json.loads(json.dumps(part if isinstance(part, dict) else asdict(part)))
 
     def digest(self, stage: str, upstream: str = "") -> str:
-        """SHA-256 of the stage's section and the digest of the stage before it."""
+        """SHA-256 of the stage's section and the digest of the stage before it.
+
+        With estimators, the train stage's digest also covers them (less `bound`, which only
+        the report reads), chained after the paper experiments' digest, which stays what it
+        was without them: adding estimators leaves the paper experiments' manifests current
+        (`train_stage`), and a study without estimators keeps its digests."""
         text = json.dumps({"section": self.section(stage), "upstream": upstream},
                           sort_keys=True)
+        digest = hashlib.sha256(text.encode()).hexdigest()
+        if stage == "train" and self.estimators.experiments:
+            est = {k: v for k, v in self.estimator_section().items() if k != "bound"}
+            text = json.dumps({"paper_experiments": digest, "estimators": est}, sort_keys=True)
+            digest = hashlib.sha256(text.encode()).hexdigest()
+        if stage == "report" and self.estimators.bound:
+            text = json.dumps({"report": digest, "bound": self.estimators.bound})
+            digest = hashlib.sha256(text.encode()).hexdigest()
+        return digest
+
+    def paper_train_digest(self, upstream: str) -> str:
+        """The train digest of the paper experiments alone (their manifests' prefix)."""
+        text = json.dumps({"section": self.section("train"), "upstream": upstream},
+                          sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()
+
+    def estimator_section(self) -> dict[str, Any]:
+        return json.loads(json.dumps(asdict(self.estimators)))
 
 
 def _mapping(document: Mapping[str, Any], key: str) -> dict[str, Any]:
@@ -108,7 +158,8 @@ def _reject_unknown(section: Mapping[str, Any], allowed: set[str], where: str) -
 
 def from_mapping(document: Mapping[str, Any]) -> StudyConfig:
     """Validate a study config document."""
-    _reject_unknown(document, {"name", "label", "dataset", "train", "evaluate", "report"}, "")
+    _reject_unknown(document, {"name", "label", "dataset", "train", "evaluate", "report",
+                               "estimators"}, "")
     if not isinstance(document.get("name"), str) or not document["name"]:
         raise StudyConfigError("name", "is required (a non-empty string)")
     data, train, ev = (_mapping(document, k) for k in ("dataset", "train", "evaluate"))
@@ -136,7 +187,33 @@ def from_mapping(document: Mapping[str, Any]) -> StudyConfig:
         train=TrainStage(experiments, _mapping(train, "set")),
         evaluate=EvaluateStage(n_posterior, int(ev.get("seed", 0))),
         report=_mapping(document, "report"),
+        estimators=_estimators(_mapping(document, "estimators")),
     )
+
+
+def _estimators(section: dict[str, Any]) -> EstimatorStage:
+    """The validated `estimators` section."""
+    _reject_unknown(section, {"experiments", "seeds", "noise_draws", "set", "bound"},
+                    "estimators.")
+    from .estimators import ESTIMATOR_CONFIGS
+
+    experiments = tuple(section.get("experiments", ()) or ())
+    for name in experiments:
+        if name not in ESTIMATOR_CONFIGS:
+            raise StudyConfigError("estimators.experiments",
+                                   f"unknown {name!r} (known: {', '.join(ESTIMATOR_CONFIGS)})")
+    seeds = tuple(section.get("seeds", (0,)) or ())
+    if not seeds or any(not isinstance(s, int) or isinstance(s, bool) or s < 0 for s in seeds):
+        raise StudyConfigError("estimators.seeds", f"must be integers ≥ 0, got {list(seeds)!r}")
+    if len(set(seeds)) != len(seeds):
+        raise StudyConfigError("estimators.seeds", f"repeats a seed: {list(seeds)!r}")
+    draws = section.get("noise_draws", 0)
+    if not isinstance(draws, int) or isinstance(draws, bool) or draws < 0:
+        raise StudyConfigError("estimators.noise_draws", f"must be an integer ≥ 0, got {draws!r}")
+    bound = section.get("bound")
+    if bound is not None and not isinstance(bound, str):
+        raise StudyConfigError("estimators.bound", f"must be a path or null, got {bound!r}")
+    return EstimatorStage(experiments, seeds, draws, _mapping(section, "set"), bound)
 
 
 def resolve_path(name_or_path: str | Path) -> Path:

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from . import findings, manifest
+from . import estimator_report, findings, manifest
 from .config import EXPERIMENTS, STAGES, StudyConfig
 
 PAPER_TABLES = Path(__file__).with_name("paper_tables.yaml")
@@ -108,6 +108,14 @@ def _cost_lines(out: Path, metrics: dict[str, dict[str, Any]]) -> list[str]:
         lines.append(f"- training {name}: {info.get('epochs')} epochs in {info['wall_s']:.0f} s; "
                      f"{rate.get('training_loop')} samples/s in the training epochs, "
                      f"{rate.get('whole_fit')} over the whole fit")
+    for name, info in train.get("estimators", {}).items():
+        if name == "noise_bank":
+            lines.append(f"- noise bank: {info.get('rows')} training rows "
+                         f"({info.get('draws')} draws per sample) in {info['wall_s']:.0f} s")
+            continue
+        rate = info.get("train_samples_per_s") or {}
+        lines.append(f"- training {name}: {info.get('epochs')} epochs of {info.get('n_train')} "
+                     f"rows in {info['wall_s']:.0f} s; {rate.get('training_loop')} samples/s")
     for name, m in metrics.items():
         lines.append(f"- evaluation {name}: {m['ms_per_case']:.1f} ms per test case "
                      f"({m['n_samples']} posterior samples), encoder depth {m['n_blocks']} on "
@@ -183,7 +191,8 @@ def write_report(config: StudyConfig, out: Path) -> Path:
               "posterior lies inside the 95% binomial band. SBC: parameters whose rank "
               "histogram fails a χ² uniformity test at p < 0.01.", "",
               *_calibration_lines(metrics, names),
-              "", "## Where ours differ from the paper, and why", "",
+              "", *estimator_report.lines(config, out, paper, names, target),
+              "## Where ours differ from the paper, and why", "",
               *[f"- {d}" for d in note.get("differences", [])],
               "", "## Cost", "", *_stage_lines(out), "", *_cost_lines(out, metrics),
               "", "## Figures", "", *_figures(out, metrics, target),

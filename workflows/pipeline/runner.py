@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from . import evaluate_stage, generate_stage, manifest, report_stage, train_stage
+from . import estimators, evaluate_stage, generate_stage, manifest, report_stage, train_stage
 from .config import STAGES, StudyConfig
 
 
@@ -46,13 +46,19 @@ def stage_generate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any
 
 def stage_train(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
     n_train = train_stage.count_split(out, "train")
+    generate_digest = digests(config)["generate"]
+    paper = config.paper_train_digest(generate_digest)  # == digest without estimators
     done = {}
     for name in config.train.experiments:
-        info = train_stage.run_experiment(config, out, name, f"{digest}:{name}", n_train)
+        info = train_stage.run_experiment(config, out, name, f"{paper}:{name}", n_train)
         done[name] = info
         print(f"  train {name}: {info.get('epochs')} epochs, {info['wall_s']:.0f} s")
-    return {"outputs": [o for info in done.values() for o in info["outputs"]],
-            "experiments": done, "summary": f"{len(done)} models trained on {n_train} samples"}
+    est = estimators.train(config, out, generate_digest, n_train) if (
+        config.estimators.experiments) else {}
+    outputs = [o for info in [*done.values(), *est.values()] for o in info["outputs"]]
+    return {"outputs": outputs, "experiments": done, "estimators": est,
+            "summary": f"{len(done) + len(set(est) - {'noise_bank'})} models trained on "
+                       f"{n_train} samples"}
 
 
 def stage_evaluate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
@@ -61,6 +67,8 @@ def stage_evaluate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any
     results = {}
     for name in tqdm(config.train.experiments, desc="evaluate", unit="model"):
         results[name] = evaluate_stage.evaluate_experiment(config, out, name)
+    if config.estimators.experiments:
+        results |= estimators.evaluate(config, out)
     outputs = [f"evaluate/{name}/metrics.json" for name in results]
     cases = {m["n_cases"] for m in results.values()}
     return {"outputs": outputs, "summary": f"{len(results)} models on {sorted(cases)} test cases"}
@@ -123,7 +131,9 @@ def plan(config: StudyConfig, out: Path) -> dict[str, list[list[str]]]:
     """The commands each stage runs (generation and training; evaluation and report run in
     this process), without running them."""
     return {"generate": generate_stage.commands(config, out),
-            "train": train_stage.commands(config, out),
+            "train": train_stage.commands(config, out) + [
+                estimators.fit_command(config, out, e, s)
+                for e, s, _ in estimators.members(config)],
             "evaluate": [["python", "workflows/study.py", "run", config.name, "--out", str(out),
                           "--from", "evaluate"]],
             "report": [["python", "workflows/study.py", "report", str(out)]]}
