@@ -27,6 +27,7 @@ TINY = [
     "-s", "dataset.set.split={train: 0.5, validation: 0.25, test: 0.25}",
     "-s", "train.experiments=[d2p_high_low, r2p_noisy]", "-s", "train.set.trainer.max_epochs=1",
     "-s", "train.set.trainer.enable_progress_bar=false", "-s", "evaluate.n_posterior=20",
+    "-s", "estimators.experiments=[]",  # the estimators' own run: test_estimator_stage.py
 ]
 
 

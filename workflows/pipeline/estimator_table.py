@@ -162,12 +162,12 @@ def figure(tables: dict[str, list[dict[str, Any]]], labels: dict[str, str], path
 
     names = [row["parameter"] for row in next(iter(tables.values()))]
     x = np.arange(len(names))
-    fig, (ax_r, ax_sd) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    fig, (ax_r, ax_sd) = plt.subplots(2, 1, figsize=(11.5, 7), sharex=True)
     first = next(iter(tables.values()))
     ax_r.bar(x, [row["paper_r"] for row in first], width=0.8, color="0.85", label="paper R2P-VAE")
     ax_r.plot(x, [row["r_ceiling"] for row in first], "k_", ms=22, mew=2,
               label="r allowed (Fisher, Gaussian approx.)")
-    ax_sd.plot(x, [row["crb"] for row in first], "k_", ms=22, mew=2, label="CRB")
+    ax_sd.plot(x, [row["crb"] for row in first], "k_", ms=22, mew=2, label="CRB (centre)")
     ax_sd.plot(x, [row["van_trees"] for row in first], "kx", ms=8, label="van Trees")
     ax_sd.axhline(np.sqrt(PRIOR_VAR), color="0.5", ls=":", label="prior sd")
     offsets = np.linspace(-0.3, 0.3, len(tables))
@@ -179,8 +179,8 @@ def figure(tables: dict[str, list[dict[str, Any]]], labels: dict[str, str], path
     ax_sd.set_yscale("log")
     ax_sd.set_ylabel("mean posterior sd (box widths)")
     ax_sd.set_xticks(x, [labels.get(n, n) for n in names])
-    ax_r.legend(fontsize=7, ncol=2, loc="lower left")
-    ax_sd.legend(fontsize=7, ncol=2, loc="upper left")
+    for ax in (ax_r, ax_sd):
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

@@ -50,9 +50,11 @@ def stage_train(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
     paper = config.paper_train_digest(generate_digest)  # == digest without estimators
     done = {}
     for name in config.train.experiments:
+        current = manifest.is_current(out, f"train/{name}", f"{paper}:{name}")
         info = train_stage.run_experiment(config, out, name, f"{paper}:{name}", n_train)
         done[name] = info
-        print(f"  train {name}: {info.get('epochs')} epochs, {info['wall_s']:.0f} s")
+        print(f"  train {name}: up to date, skipped" if current else
+              f"  train {name}: {info.get('epochs')} epochs, {info['wall_s']:.0f} s")
     est = estimators.train(config, out, generate_digest, n_train) if (
         config.estimators.experiments) else {}
     outputs = [o for info in [*done.values(), *est.values()] for o in info["outputs"]]
