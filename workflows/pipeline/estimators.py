@@ -137,6 +137,24 @@ def fit_command(config: StudyConfig, out: Path, experiment: str, seed: int) -> l
     return cmd
 
 
+def resumable(run_dir: Path, digest: str) -> Path | None:
+    """The last checkpoint of an unfinished run begun with this digest, or None.
+
+    Lightning's CSV logger starts a new metrics.csv on resume: the old one is kept as
+    `metrics-<n>.csv` beside it."""
+    started = run_dir / "started.json"
+    last = run_dir / "logs" / "run" / "checkpoints" / "last.ckpt"
+    if not (started.is_file() and last.is_file()):
+        return None
+    if json.loads(started.read_text()).get("digest") != digest:
+        return None
+    metrics = last.parent.parent / "metrics.csv"
+    if metrics.is_file():
+        n = len(list(metrics.parent.glob("metrics-*.csv")))
+        metrics.rename(metrics.with_name(f"metrics-{n}.csv"))
+    return last
+
+
 def train(config: StudyConfig, out: Path, generate_digest: str, n_train: int
           ) -> dict[str, dict]:
     """Train every estimator run not already current; returns run name → its manifest."""
@@ -152,16 +170,24 @@ def train(config: StudyConfig, out: Path, generate_digest: str, n_train: int
             print(f"  train {name}: up to date, skipped")
             continue
         run_dir = out / "train" / name
-        shutil.rmtree(run_dir, ignore_errors=True)
-        run_dir.mkdir(parents=True)
+        command = fit_command(config, out, experiment, seed)
+        last = resumable(run_dir, digest)
+        if last is not None:  # a killed run of the same digest: go on from its last epoch
+            command += ["--ckpt_path", str(last)]
+            print(f"  train {name}: resuming from {last.name}")
+        else:
+            shutil.rmtree(run_dir, ignore_errors=True)
+            run_dir.mkdir(parents=True)
+            manifest.write_json(run_dir / "started.json", {"digest": digest})
         start = time.perf_counter()
-        subprocess.run(fit_command(config, out, experiment, seed), check=True)
+        subprocess.run(command, check=True)
         wall = time.perf_counter() - start
         ckpt = checkpoint(out, name)
         epochs = _epochs(run_dir)
         done[name] = manifest.write(
             out, key, digest, outputs=[str(ckpt.relative_to(out))], wall_s=wall,
             extra={"experiment": experiment, "seed": seed, "checkpoint": str(ckpt.relative_to(out)),
+                   "resumed_from": str(last.relative_to(out)) if last is not None else None,
                    "epochs": epochs, "n_train": n_rows, "n_train_vectors": n_train,
                    "train_samples_per_s": _samples_per_s(run_dir, epochs, n_rows, wall)})
         print(f"  train {name}: {epochs} epochs, {wall:.0f} s")
