@@ -118,8 +118,9 @@ def test_adding_an_estimator_then_a_seed_trains_only_the_new_runs(tiny):
     bank = json.loads((tiny / "train" / "noise_bank" / "manifest.json").read_text())
     assert bank["rows"] == 12 and bank["draws"] == 1
 
-    # a run killed after a checkpoint (no manifest) resumes from its last.ckpt
+    # a run killed after a checkpoint (no manifest, nor the stage's) resumes from last.ckpt
     (tiny / "train" / "est_r2p_noisy_sigma_per_param_s1" / "manifest.json").unlink()
+    (tiny / "train" / "manifest.json").unlink()
     again = _study("run", "demo", "--out", str(tiny), *TINY, *TWO)
     assert again.returncode == 0, again.stderr[-3000:]
     assert "train est_r2p_noisy_sigma_per_param_s1: resuming from last.ckpt" in again.stdout
