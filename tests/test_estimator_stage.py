@@ -94,6 +94,7 @@ def test_bank_shard_holds_fresh_training_draws_only(tiny, tmp_path):
     assert not np.allclose(banked[0::2, frame], stored, atol=1e-3)  # not the stored draw
 
 
+@pytest.mark.slow  # four tiny study runs: 864 s on the loaded 2-core machine (load 3-6)
 def test_adding_an_estimator_then_a_seed_trains_only_the_new_runs(tiny):
     one = _study("run", "demo", "--out", str(tiny), *TINY, *ONE)
     assert one.returncode == 0, one.stderr[-3000:]
