@@ -30,6 +30,7 @@ TINY = [
     "-s", "train.set.trainer.enable_progress_bar=false", "-s", "evaluate.n_posterior=20",
     "-s", "reconstruct.n_cases=2", "-s", "reconstruct.n_samples=2",
     "-s", "reconstruct.r2d_set={trainer.max_epochs: 1}",
+    "-s", "estimators.experiments=[]",  # the estimators' own run: test_estimator_stage.py
 ]
 
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from . import (
     baseline_stage,
+    estimators,
     evaluate_stage,
     generate_stage,
     manifest,
@@ -56,13 +57,21 @@ def stage_generate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any
 
 def stage_train(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
     n_train = train_stage.count_split(out, "train")
+    generate_digest = digests(config)["generate"]
+    paper = config.paper_train_digest(generate_digest)  # == digest without estimators
     done = {}
     for name in config.train.experiments:
-        info = train_stage.run_experiment(config, out, name, f"{digest}:{name}", n_train)
+        current = manifest.is_current(out, f"train/{name}", f"{paper}:{name}")
+        info = train_stage.run_experiment(config, out, name, f"{paper}:{name}", n_train)
         done[name] = info
-        print(f"  train {name}: {info.get('epochs')} epochs, {info['wall_s']:.0f} s")
-    return {"outputs": [o for info in done.values() for o in info["outputs"]],
-            "experiments": done, "summary": f"{len(done)} models trained on {n_train} samples"}
+        print(f"  train {name}: up to date, skipped" if current else
+              f"  train {name}: {info.get('epochs')} epochs, {info['wall_s']:.0f} s")
+    est = estimators.train(config, out, generate_digest, n_train) if (
+        config.estimators.experiments) else {}
+    outputs = [o for info in [*done.values(), *est.values()] for o in info["outputs"]]
+    return {"outputs": outputs, "experiments": done, "estimators": est,
+            "summary": f"{len(done) + len(set(est) - {'noise_bank'})} models trained on "
+                       f"{n_train} samples"}
 
 
 def stage_evaluate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any]:
@@ -71,6 +80,8 @@ def stage_evaluate(config: StudyConfig, out: Path, digest: str) -> dict[str, Any
     results = {}
     for name in tqdm(config.train.experiments, desc="evaluate", unit="model"):
         results[name] = evaluate_stage.evaluate_experiment(config, out, name)
+    if config.estimators.experiments:
+        results |= estimators.evaluate(config, out)
     outputs = [f"evaluate/{name}/metrics.json" for name in results]
     cases = {m["n_cases"] for m in results.values()}
     return {"outputs": outputs, "summary": f"{len(results)} models on {sorted(cases)} test cases"}
@@ -167,7 +178,9 @@ def plan(config: StudyConfig, out: Path) -> dict[str, list[list[str]]]:
     """The commands each stage runs (generation and training; evaluation and report run in
     this process), without running them."""
     return {"generate": generate_stage.commands(config, out),
-            "train": train_stage.commands(config, out),
+            "train": train_stage.commands(config, out) + [
+                estimators.fit_command(config, out, e, s)
+                for e, s, _ in estimators.members(config)],
             "evaluate": [["python", "workflows/study.py", "run", config.name, "--out", str(out),
                           "--from", "evaluate"]],
             "reconstruct": [["python", "workflows/study.py", "run", config.name, "--out",
