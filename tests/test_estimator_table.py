@@ -1,4 +1,4 @@
-"""The estimator tables (issue 17 item 4): numbers that mathematics fixes.
+"""The estimator tables: numbers that mathematics fixes.
 
 Hand-made posterior samples whose r, MAPE, coverage and sd are known exactly; a bound file
 with known CRBs (ratio, range, the Gaussian r ceiling); the verdict against the paper's r;

@@ -142,7 +142,7 @@ def main() -> None:
     print("| quantity | value |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
-    print("\nTarget (issue 7): two local workers on this 2-core machine at least 1.8× faster "
+    print("\nTarget: two local workers on this 2-core machine at least 1.8× faster "
           f"than one — measured {speedup:.2f}×, with {cpu_two / cpu_one:.2f}× the CPU seconds of "
           f"the 1-worker run and {cpu_two / two:.2f} cores busy on average: the wall-clock "
           "gain is bounded by the cores other jobs leave free. Projections assume one sample "

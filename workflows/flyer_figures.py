@@ -1,4 +1,4 @@
-"""Figures of the paper's flyer-plate experiment (issue 4 item 5), like its figure 1(b).
+"""Figures of the paper's flyer-plate experiment, like its figure 1(b).
 
 Runs the built-in `flyer_plate` scene at the paper's resolution (64 × 488, 12 µs; aluminium
 of the paper's "density / radiograph visualisation" row) for the high (5e5 cm/s) and the low

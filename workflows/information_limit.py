@@ -1,4 +1,4 @@
-"""The information limit of the flyer-plate radiographs (issue 17, item 1).
+"""The information limit of the flyer-plate radiographs.
 
     python workflows/information_limit.py                      # everything, ~10 min on 1 core
     python workflows/information_limit.py --lhs 4              # E[F] over centre + 4 points

@@ -24,8 +24,10 @@ train:
     data.num_workers: 0
     data.batch_size: 64
     trainer.enable_progress_bar: true
-estimators:                    # issue 17 item 4 in small: one seed, one fresh noise draw
-  experiments: [r2p_noisy, r2p_noisy_sigma_per_param, r2p_noisy_flow]
+estimators:                    # the estimator tables run at study scale (and in
+  experiments: []              # tests/test_estimator_stage.py); here they would push the
+  # main job past 15 min beside the reconstruct stage. To run them in small:
+  # -s "estimators.experiments=[r2p_noisy, r2p_noisy_sigma_per_param, r2p_noisy_flow]"
   seeds: [0]
   noise_draws: 1
   set:

@@ -28,7 +28,7 @@ train:
     model.init_args.lr_schedule: cosine
     data.num_workers: 0        # the split is held in memory; loader processes only cost
     data.batch_size: 64
-estimators:                    # issue 17 item 4: every estimator on noisy high + low, vs the bound
+estimators:                    # every estimator on noisy high + low, against the information limit
   experiments: [r2p_noisy, r2p_noisy_sigma_per_param, r2p_noisy_flow]
   seeds: [0]                   # add seeds for an ensemble: only the new runs are trained
   # The study's r2p_noisy learned the stored noise by heart (training MSE 0.98 -> 0.28 while the

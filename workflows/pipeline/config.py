@@ -80,7 +80,7 @@ class TrainStage:
 
 @dataclass(frozen=True)
 class EstimatorStage:
-    """The estimators of the tables of issue 17 item 4: each shipped r2pvae config of
+    """The estimator tables (posterior widths against the bound): each shipped r2pvae config of
     `experiments`, trained once per seed on the study's shards (plus `noise_draws` fresh noise
     draws of every training sample), with the study's `train.set` and then this `set`."""
 

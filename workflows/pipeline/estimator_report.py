@@ -1,4 +1,4 @@
-"""The report's section on the estimators (issue 17 item 4): a summary against the paper's
+"""The report's section on the estimators: a summary against the paper's
 R2P-VAE and the information limit, one table per estimator (`estimator_table`), a figure."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The estimators of the study's tables (issue 17 item 4): train, evaluate, ensemble.
+"""The estimators of the study's tables: train, evaluate, ensemble.
 
 Each shipped r2pvae config of `estimators.experiments` is trained once per seed, as a user
 would: `r2pvae fit --config NAME --seed_everything SEED --data.paths [SHARDS, BANK]` with the
