@@ -26,6 +26,7 @@ TINY = [
     "-s", "train.experiments=[r2p_noisy]", "-s", "train.set.trainer.max_epochs=1",
     "-s", "train.set.trainer.enable_progress_bar=false", "-s", "evaluate.n_posterior=20",
     "-s", "estimators.set.trainer.max_epochs=1", "-s", "estimators.noise_draws=1",
+    "-s", "reconstruct.n_cases=0",  # the reconstruction's own run: test_study.py
 ]
 NO_ESTIMATORS = ["-s", "estimators.experiments=[]"]
 ONE = ["-s", "estimators.experiments=[r2p_noisy_sigma_per_param]", "-s", "estimators.seeds=[0]"]
