@@ -89,11 +89,7 @@ def _figures(out: Path, pred: np.ndarray, true: np.ndarray, z: np.ndarray, r: np
     """For the case the hydro reconstruction's figure shows (`figure_cases` of
     `reconstruct/metrics.json`): truth, R2D-Net's output and its error, beside the error of
     the mean of the posterior's hydro runs, `reconstruct/r2d_net/r2d_<speed>.png`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    from .field_figure import field_figure
     from .reconstruct_runs import RunTask, load
 
     recon = json.loads((out / "reconstruct" / "metrics.json").read_text())
@@ -106,25 +102,11 @@ def _figures(out: Path, pred: np.ndarray, true: np.ndarray, z: np.ndarray, r: np
         hydro = [load(RunTask(case, "noisy", p.stem.split("_")[1], ()), out / "reconstruct"
                       / "runs") for p in runs]
         good = [f[speed] for f, e in hydro if not e]
-        panels = [("truth", true[case, c], "viridis"), ("R2D-Net", pred[case, c], "viridis"),
-                  ("R2D-Net − truth", pred[case, c] - true[case, c], "RdBu_r")]
+        panels = [("truth", true[case, c], "density"), ("R2D-Net", pred[case, c], "density"),
+                  ("R2D-Net − truth", pred[case, c] - true[case, c], "error")]
         if good:
             panels.append(("hydro mean − truth", np.mean(good, axis=0) - true[case, c],
-                           "RdBu_r"))
-        lim = max(np.abs(p[1]).max() for p in panels if p[2] == "RdBu_r")
-        fig, axes = plt.subplots(1, len(panels), figsize=(2.5 * len(panels), 6), sharey=True)
-        extent = (r[0], r[-1], z[0], z[-1])
-        top = float(true[case, c].max())
-        for ax, (title, field, cmap) in zip(axes, panels, strict=True):
-            diverging = cmap == "RdBu_r"  # densities on the truth's scale, errors symmetric
-            im = ax.imshow(field, origin="lower", extent=extent, aspect="auto", cmap=cmap,
-                           vmin=-lim if diverging else 0.0, vmax=lim if diverging else top)
-            ax.set_title(title, fontsize=9)
-            ax.set_xlabel("r (cm)")
-            fig.colorbar(im, ax=ax, shrink=0.7, label="g/cm³")
-        axes[0].set_ylabel("z (cm)")
-        fig.suptitle(f"R2D-Net beside the hydro reconstruction, {speed} speed, test case "
-                     f"{case}, noisy radiographs", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(out / "reconstruct" / "r2d_net" / f"r2d_{speed}.png", dpi=110)
-        plt.close(fig)
+                           "error"))
+        field_figure(out / "reconstruct" / "r2d_net" / f"r2d_{speed}.png", panels, z, r,
+                     f"R2D-Net beside the hydro reconstruction, {speed} speed, test case "
+                     f"{case}, noisy radiographs")

@@ -37,6 +37,7 @@ import numpy as np
 
 from .config import StudyConfig
 from .density_metrics import region_errors
+from .field_figure import field_figure
 from .generate_stage import shard_dir
 from .manifest import write_json
 from .reconstruct_runs import RunTask, load, run_all
@@ -195,12 +196,15 @@ def reconstruct(config: StudyConfig, out: Path, progress: bool = True) -> dict[s
     true, z, r = truth_fields(out, velocities, rc.n_cases)
     for kind in KINDS:
         done = {t: load(t, target / "runs") for t in tasks if t.kind == kind}
+        by_case: dict[int, list] = {}
+        for t, (fields, error) in done.items():
+            if not error:
+                by_case.setdefault(t.case, []).append((t, fields))
         per_speed = {}
         for speed in velocities:
             cases = []
             for c in range(len(draws_of[kind])):
-                good = [(t, fields[speed]) for t, (fields, error) in done.items()
-                        if t.case == c and not error]
+                good = [(t, fields[speed]) for t, fields in by_case.get(c, [])]
                 mean_run = next((f for t, f in good if t.label == "mean"), None)
                 draws = [f for t, f in good if t.label != "mean"]
                 cases.append(case_errors(mean_run, draws, true[speed][c], z, r, speed))
@@ -223,11 +227,6 @@ def _figures(target: Path, tasks: list[RunTask], true: dict[str, np.ndarray], z:
              r: np.ndarray, velocities: tuple[str, ...]) -> dict[str, int]:
     """Truth, mean field, standard deviation and error of the median-RMSE case, per speed
     (in-population noise); returns {speed: the case shown}."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     shown = {}
     for speed in velocities:
         fields = {}
@@ -244,22 +243,10 @@ def _figures(target: Path, tasks: list[RunTask], true: dict[str, np.ndarray], z:
         case = sorted(rmse, key=rmse.get)[len(rmse) // 2]
         shown[speed] = int(case)
         mean, sd = fields[case].mean(0), fields[case].std(0)
-        panels = [("truth", true[speed][case], "viridis"), ("mean of the runs", mean, "viridis"),
-                  ("standard deviation", sd, "magma"),
-                  ("mean − truth", mean - true[speed][case], "RdBu_r")]
-        fig, axes = plt.subplots(1, 4, figsize=(10, 6), sharey=True)
-        extent = (r[0], r[-1], z[0], z[-1])
-        for ax, (title, field, cmap) in zip(axes, panels, strict=True):
-            lim = np.abs(field).max() if cmap == "RdBu_r" else None
-            im = ax.imshow(field, origin="lower", extent=extent, aspect="auto", cmap=cmap,
-                           vmin=-lim if lim else None, vmax=lim)
-            ax.set_title(title, fontsize=9)
-            ax.set_xlabel("r (cm)")
-            fig.colorbar(im, ax=ax, shrink=0.7, label="g/cm³")
-        axes[0].set_ylabel("z (cm)")
-        fig.suptitle(f"aluminium density from the posterior's hydro runs, {speed} speed, "
-                     f"test case {case} (median RMSE {rmse[case]:.3g} g/cm³)", fontsize=10)
-        fig.tight_layout()
-        fig.savefig(target / f"reconstruction_{speed}.png", dpi=110)
-        plt.close(fig)
+        panels = [("truth", true[speed][case], "density"), ("mean of the runs", mean, "density"),
+                  ("standard deviation", sd, "spread"),
+                  ("mean − truth", mean - true[speed][case], "error")]
+        field_figure(target / f"reconstruction_{speed}.png", panels, z, r,
+                     f"aluminium density from the posterior's hydro runs, {speed} speed, "
+                     f"test case {case} (median RMSE {rmse[case]:.3g} g/cm³)")
     return shown
