@@ -9,6 +9,8 @@ ratio of the responses in [100, 10000].
 
 from __future__ import annotations
 
+import tomllib
+
 import numpy as np
 import pytest
 
@@ -78,30 +80,51 @@ def test_the_flyer_plate_16x122_at_the_high_speed_is_continuous_to_12_us(paramet
     _assert_continuous(result, f"flyer high {parameter}")
 
 
-_LOW_GAMMA0 = pytest.param(
-    "low", "gamma0", marks=pytest.mark.xfail(
-        reason="open: the porous sample opens at its tension limit next to the case wall "
-               "(spall, r = 1.4-1.5 cm) from ~8 µs and which cell opens first is round-off: "
-               "RMS 2.5e-10 g/cm³, ratio ~55; docs/solver.md 'Continuity'", strict=False))
-
-
 @pytest.mark.parametrize(("velocity", "parameter"),
-                         [("medium", "gamma0"), ("medium", "ps"), ("low", "ps"), _LOW_GAMMA0])
+                         [("medium", "gamma0"), ("medium", "ps"), ("low", "ps"), ("low", "gamma0")])
 def test_the_flyer_plate_16x122_is_continuous_at_every_output(velocity, parameter):
     """The acceptance check at 4, 8 and 12 µs for the low and medium speeds (before the
-    viscosity limiter's ratio floor: ratio 0.7-92 at 12 µs in 16 of the 18 cases)."""
+    viscosity limiter's ratio floor: ratio 0.7-92 at 12 µs in 16 of the 18 cases; low speed,
+    gamma0, ratio 55 at 12 µs before the PLIC blend covered diffuse fractions)."""
     scene = load_scene("flyer_plate", {**overrides(velocity), "grid.nr": 16, "grid.nz": 122,
                                        "time.outputs": [4e-6, 8e-6, 12e-6]})
     result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6))
     _assert_continuous(result, f"flyer {velocity} {parameter}")
 
 
+@pytest.mark.parametrize("parameter", ["gamma0", "ps"])
+def test_the_flyer_plate_32x244_at_the_high_speed_is_continuous_to_12_us(parameter):
+    """The grid above the study's: the compacted sample and the steel flyer open spall zones
+    of scattered void (1-40 % per cell) from ~4.5 µs; PLIC normals of those diffuse fractions,
+    ratios of small differences, made the response saturate (gamma0: RMS 2e-2, ratio 1.5 at
+    8 µs) until the blend toward the uniform share covered gradients below a quarter of a sharp
+    interface's (`interface.GRAD_FULL`)."""
+    scene = load_scene("flyer_plate", {**overrides("high"), "grid.nr": 32, "grid.nz": 244})
+    result = sensitivity(scene, parameter, rel_steps=(1e-9, 1e-6), times=[4e-6, 8e-6, 12e-6])
+    _assert_continuous(result, f"flyer 32 x 244 high {parameter}")
+
+
+def test_the_nonlinear_region_of_a_linear_response_is_empty():
+    """`nonlinear_region` on the column at the high speed, linear to 12 µs: no cell flagged,
+    and the response outside the (empty) region scales with the step (1e-6 / 1e-9)."""
+    from hydro.sensitivity import nonlinear_region
+
+    scene = scene_from_document(planar_column(velocity="high"))
+    document = tomllib.loads(scene.toml)
+    document["time"].update(outputs=[2e-6, 4e-6], end=4e-6)
+    region = nonlinear_region(scene_from_document(document), "gamma0")
+    assert not region.mask.any()
+    assert np.all(region.cell_share == 0.0) and np.all(np.isnan(region.extent))
+    np.testing.assert_allclose(region.ratio_outside, 1000.0, rtol=0.05)
+
+
 def test_a_weak_phase_gradient_blends_continuously_to_the_uniform_share():
     """A phase whose Youngs gradient is round-off gets (almost) the uniform share f, and the
     share moves continuously as the gradient grows (it jumped from f to the PLIC share of an
-    arbitrary direction at the first non-zero bit)."""
-    shares = []
-    for eps in (0.0, 1e-16, 1e-12, 1e-6, 1e-2):
+    arbitrary direction at the first non-zero bit). The void (the last phase) blends up to a
+    quarter of a sharp interface's gradient: its diffuse distributions are no interface."""
+    shares, void_shares = [], []
+    for eps in (0.0, 1e-16, 1e-12, 1e-6, 1e-2, 0.5):
         frac = np.zeros((2, 3, 3))
         frac[0] = 0.5
         frac[0, 2, :] += eps  # the phase above has a bit more of it
@@ -111,11 +134,18 @@ def test_a_weak_phase_gradient_blends_continuously_to_the_uniform_share():
         interface.reconstruct(frac, 2, owner, la, lb, ld)
         shares.append(interface.slab_fraction(frac[0, 1, 1], la[0, 1, 1], lb[0, 1, 1],
                                               ld[0, 1, 1], 0.0, 1.0, 0.9, 1.0))
+        void_shares.append(interface.slab_fraction(frac[1, 1, 1], la[1, 1, 1], lb[1, 1, 1],
+                                                   ld[1, 1, 1], 0.0, 1.0, 0.9, 1.0))
     assert shares[0] == 0.5
     assert abs(shares[1] - 0.5) < 1e-11
     assert abs(shares[2] - 0.5) < 1e-7
-    assert shares[4] == pytest.approx(1.0)  # a real gradient: the phase lies at the top
+    assert shares[4] == pytest.approx(1.0)  # a real gradient: the material lies at the top
     assert shares[1] <= shares[2] <= shares[3] <= shares[4]
+    # the void below it: |∇f|₁ = 4 eps, PLIC share of the top slab 0, uniform share 0.5
+    weight = 0.04 / interface.VOID_GRAD_FULL
+    assert void_shares[4] == pytest.approx((1.0 - weight) * 0.5)
+    assert void_shares[5] == pytest.approx(0.0, abs=1e-12)  # a sharp interface: PLIC
+    assert void_shares[0] >= void_shares[3] >= void_shares[4] >= void_shares[5]
 
 
 def test_the_slab_area_keeps_its_digits_for_a_small_normal_component():

@@ -128,3 +128,57 @@ def sensitivity(scene: Scene | str, parameter: str,
     value = _lookup(tomllib.loads(scene.toml), key)
     return Sensitivity(parameter, key, value, steps, tuple(scene.time.outputs), rms, big, ratio,
                        cells, cell_threshold)
+
+
+@dataclass(frozen=True)
+class NonlinearRegion:
+    """Where the response is not linear in the step, per output time.
+
+    `mask[t]` (z, r): cells whose response to the small step differs from (small/large) × the
+    response to the large step by more than `tolerance` of the latter (and by more than
+    `floor` g/cm³); `cell_share[t]`, `volume_share[t]`: their share of the cells and of the
+    volume (r-weighted in cylindrical geometry); `extent[t]`: (r_min, r_max, z_min, z_max) of
+    the masked cell centres (cm; NaN where none); `rms_outside[t]` (g/cm³) and
+    `ratio_outside[t]`: the small step's RMS response over the grid with the region's cells
+    set to zero, and the large step's over it (≈ large/small where linear)."""
+
+    times: tuple[float, ...]
+    mask: np.ndarray
+    cell_share: np.ndarray
+    volume_share: np.ndarray
+    extent: np.ndarray
+    rms_outside: np.ndarray
+    ratio_outside: np.ndarray
+
+
+def nonlinear_region(scene: Scene, parameter: str, small: float = 1e-9, large: float = 1e-6,
+                     material: str = "aluminum", tolerance: float = 0.1,
+                     floor: float = 1e-10) -> NonlinearRegion:
+    """The cells where `material`'s partial density does not respond linearly to `parameter`
+    (three runs: as given, × (1 + small), × (1 + large)) at the scene's output times."""
+    key = parameter_key(scene, parameter, material)
+    base = partial_density(scene, material)
+    d_small = partial_density(perturbed(scene, key, 1.0 + small), material) - base
+    d_large = partial_density(perturbed(scene, key, 1.0 + large), material) - base
+    linear = d_large * (small / large)
+    mask = np.abs(d_small - linear) > np.maximum(tolerance * np.abs(linear), floor)
+    grid = scene.grid
+    r = grid.r[0] + (np.arange(grid.nr) + 0.5) * grid.dr
+    z = grid.z[0] + (np.arange(grid.nz) + 0.5) * grid.dz
+    weight = np.broadcast_to(r if grid.geometry == "cylindrical" else np.ones_like(r),
+                             (grid.nz, grid.nr))
+    nt = base.shape[0]
+    cell_share, volume_share, rms_out, ratio_out = (np.zeros(nt) for _ in range(4))
+    extent = np.full((nt, 4), np.nan)
+    for t in range(nt):
+        m = mask[t]
+        cell_share[t] = m.mean()
+        volume_share[t] = (weight * m).sum() / weight.sum()
+        if m.any():
+            kk, jj = np.nonzero(m)
+            extent[t] = r[jj].min(), r[jj].max(), z[kk].min(), z[kk].max()
+        rms_out[t] = np.sqrt(np.mean(np.where(m, 0.0, d_small[t]) ** 2))
+        rms_large = np.sqrt(np.mean(np.where(m, 0.0, d_large[t]) ** 2))
+        ratio_out[t] = rms_large / rms_out[t] if rms_out[t] > 0.0 else np.nan
+    return NonlinearRegion(tuple(scene.time.outputs), mask, cell_share, volume_share, extent,
+                           rms_out, ratio_out)

@@ -16,7 +16,8 @@ A phase with zero gradient in a mixed cell (no neighbour tells where it is) gets
 is fluxed in proportion to its fraction (SLIC-like uniform mixing); so are pure and empty cells.
 
 Every rule here is continuous in the fractions: a gradient |∇f|₁ below `GRAD_FULL`
-(round-off, or a trace in the neighbours) blends the PLIC share with the uniform one in
+(round-off, or a trace in the neighbours; `VOID_GRAD_FULL` for the void, whose diffuse
+distributions in spall zones are no interface) blends the PLIC share with the uniform one in
 proportion to |∇f|₁ / `GRAD_FULL` — the blend weight is stored as |a| + |b| ≤ 1; the snap of a
 nearly grid-aligned normal is a dead zone (|a| ≤ `NORMAL_EPS` → 0, shifted above it); and the
 slab area is computed in factored form.
@@ -30,9 +31,16 @@ from numba import njit
 #: exactly aligned with the grid and the slab areas use the exact linear branch. Above it the
 #: component is shifted down by it (`_dead_zone`), so the normal is continuous in the gradient.
 NORMAL_EPS = 1.0e-9
-#: Youngs gradient |∇f|₁ (index units; a sharp 0→1 interface gives 8) from which a phase's
-#: PLIC line counts fully; below it the share blends linearly toward the uniform one (f).
+#: Youngs gradient |∇f|₁ (index units: 4 × the fraction difference across the 3-cell stencil,
+#: so a sharp grid-aligned 0→1 interface gives 4) from which a material's PLIC line counts
+#: fully; below it the share blends linearly toward the uniform one (f).
 GRAD_FULL = 1.0e-3
+#: The same for the void, whose line counts fully only from a quarter of a sharp interface's
+#: gradient: void scattered through a spall zone (1-40 % per cell, varying from cell to cell)
+#: is no interface, and there the normal's direction, a ratio of small differences, made the
+#: shares O(1)-sensitive to the fractions' last bits (docs/solver.md "Continuity"). Where the
+#: void meets a material along an interface its gradient is the material's, ≥ 1.
+VOID_GRAD_FULL = 1.0
 #: Fractions within this of 0 or 1 count as empty or full in the reconstruction.
 FRAC_EPS = 1.0e-12
 #: `classify` codes besides a material index: a cell of void only, a mixed cell.
@@ -119,10 +127,12 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
 
     `frac` (nphase, ncz, ncr) volume fractions; a phase that is absent, full or without a
     gradient in a mixed cell gets a = b = 0 (d unused). (a, b) is the unit normal scaled by the
-    blend weight min(|∇f|₁/`GRAD_FULL`, 1) (module doc); d is the unit normal's line constant.
+    blend weight min(|∇f|₁/`GRAD_FULL`, 1) (`VOID_GRAD_FULL` for the void, the last phase;
+    module doc); d is the unit normal's line constant.
     The ghost ring next to the interior is included: boundary faces take their donor there.
     """
     ncz, ncr = frac.shape[1], frac.shape[2]
+    void = nphase - 1
     for k in range(1, ncz - 1):
         for j in range(1, ncr - 1):
             if owner[k, j] != MIXED:
@@ -142,7 +152,8 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
                         unit = abs(a) + abs(b)
                         a, b = a / unit, b / unit
                         d = line_constant(a, b, fc)
-                        weight = min(norm / GRAD_FULL, 1.0)  # blend toward uniform (doc)
+                        full = VOID_GRAD_FULL if p == void else GRAD_FULL
+                        weight = min(norm / full, 1.0)  # blend toward uniform (doc)
                         a, b = weight * a, weight * b
                 line_a[p, k, j] = a
                 line_b[p, k, j] = b
