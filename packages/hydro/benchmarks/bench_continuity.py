@@ -1,7 +1,9 @@
 """Benchmark: is the map aluminium parameter → density field continuous?
 
 Run as `python packages/hydro/benchmarks/bench_continuity.py [NR]`; prints one markdown
-section. For the flyer plate at NR × (NR · 122/16) (default 16 × 122) at each of the three
+section (the whole sweep over parameters and box points: `bench_continuity_sweep.py`).
+
+For the flyer plate at NR × (NR · 122/16) (default 16 × 122) at each of the three
 speeds, and for the 1-D column of the issue (`flyer_plate.planar_column`, 1 × 122, each
 speed) and the elastic-plastic piston (von Mises strength, `yield_strength`),
 `hydro.sensitivity` multiplies one aluminium parameter by 1 + 1e-9 and 1 + 1e-6 and
