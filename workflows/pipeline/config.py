@@ -280,26 +280,22 @@ def _mismatch(section: Mapping[str, Any], experiments: tuple[str, ...]) -> Misma
         if row not in MISMATCH_ROWS:
             raise StudyConfigError("mismatch.porosity",
                                    f"unknown {row!r} (known: {', '.join(MISMATCH_ROWS)})")
-    counts = {}
-    for key, default, least in (("noise_draws", 10, 1), ("n_posterior", 1000, 2),
-                                ("n_samples", 20, 2), ("seed", 0, 0), ("table_nodes", 48, 16)):
-        value = section.get(key, default)
-        if isinstance(value, float) and value.is_integer():
-            value = int(value)
-        if not isinstance(value, int) or isinstance(value, bool) or value < least:
-            raise StudyConfigError(f"mismatch.{key}", f"must be an integer ≥ {least}, got "
-                                                      f"{value!r}")
-        counts[key] = value
+    counts = {key: _count(section, key, default, least, "mismatch")
+              for key, default, least in (("noise_draws", 10, 1), ("n_posterior", 1000, 2),
+                                          ("n_samples", 20, 2), ("seed", 0, 0),
+                                          ("table_nodes", 48, 16))}
     return MismatchStage(rows, **counts, box_experiments=box)
 
 
-def _count(section: Mapping[str, Any], key: str, default: int, least: int) -> int:
+def _count(section: Mapping[str, Any], key: str, default: int, least: int,
+           stage: str = "reconstruct") -> int:
+    """`stage`.`key` of the config: an integer ≥ `least` (a whole float is taken)."""
     value = section.get(key, default)
     if isinstance(value, float) and value.is_integer():
         value = int(value)
     if not isinstance(value, int) or isinstance(value, bool) or value < least:
-        raise StudyConfigError(f"reconstruct.{key}", f"must be an integer ≥ {least}, got "
-                                                     f"{value!r}")
+        raise StudyConfigError(f"{stage}.{key}", f"must be an integer ≥ {least}, got "
+                                                 f"{value!r}")
     return value
 
 
