@@ -24,6 +24,12 @@ from hydro.solver.grid.layout import NG
 from hydro.solver.remap import interface
 
 RMS_BOUND, CELL_BOUND = 1e-6, 1e-4
+#: Round-off floor of a response (g/cm³ RMS, ~3e-11 of a 3 g/cm³ density): a shock front
+#: turns the last bits into ~1e-11 g/cm³ by 12 µs (the low-speed column's aluminium shock, 3e-11
+#: RMS and 2e-10 in a cell now, ~1.5e-11 before the contact fix, while its 1e-9 response to
+#: gamma0 is 4e-13 to 6e-13). The ratio of two responses is checked unless both are at this
+#: floor (the 1e-6 one scaled by 1e-3); a decision that flips moved the field by 1e-3 to 1e-1.
+ROUNDOFF = 1e-10
 
 
 def _assert_continuous(result, label):
@@ -31,7 +37,8 @@ def _assert_continuous(result, label):
         where = f"{label}, t = {time * 1e6:g} µs"
         assert result.rms[0, t] <= RMS_BOUND, where
         assert result.max[0, t] <= CELL_BOUND, where
-        assert 100.0 <= result.ratio[0, t] <= 1e4, where
+        if result.rms[0, t] > ROUNDOFF or result.rms[1, t] > 1e3 * ROUNDOFF:
+            assert 100.0 <= result.ratio[0, t] <= 1e4, where
 
 
 COLUMN_TIMES = [0.3e-6, 2e-6, 4e-6, 8e-6, 12e-6]
@@ -41,21 +48,13 @@ COLUMN_TIMES = [0.3e-6, 2e-6, 4e-6, 8e-6, 12e-6]
 def test_the_flyer_plate_column_responds_linearly_to_gamma0(velocity):
     """The issue's 1-D column (1 × 122 planar, no wall, strength, porosity or cutoff): the void
     gap closing at impact no longer flips a decision (it moved two cells by 2.8e-3 for a
-    1e-15 change of gamma0). High and low speed to 12 µs; medium to 4 µs (its ratio is ~100
-    from 8 µs: open)."""
+    1e-15 change of gamma0), to 12 µs at every speed (the medium speed's ratio was ~100 from
+    8 µs until contact came on time). At 0.3 µs the low and medium speeds' gap is still open
+    (contact at 2 and 1 µs): the sample is at rest and its response round-off (1e-6: 1.6e-15
+    and 1.7e-14 g/cm³ RMS; before the contact fix its top nodes moved with the steel already)."""
     scene = scene_from_document(planar_column(velocity=velocity))
-    times = COLUMN_TIMES[:3] if velocity == "medium" else COLUMN_TIMES
-    result = sensitivity(scene, "gamma0", rel_steps=(1e-9, 1e-6), times=times)
-    _assert_continuous(result, f"column {velocity}")
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(reason="open: at the medium speed the column's ratio is ~100 from 8 µs "
-                          "(round-off growing at the flyer's rear free surface)", strict=False)
-def test_the_flyer_plate_column_is_continuous_to_12_us_at_the_medium_speed():
-    scene = scene_from_document(planar_column(velocity="medium"))
     result = sensitivity(scene, "gamma0", rel_steps=(1e-9, 1e-6), times=COLUMN_TIMES)
-    _assert_continuous(result, "column medium")
+    _assert_continuous(result, f"column {velocity}")
 
 
 def test_the_flyer_plate_16x122_is_continuous_at_4_and_8_us():

@@ -63,7 +63,9 @@ def _boundary_node_masses() -> tuple[np.ndarray, np.ndarray]:
     bnd.halo_cells(density, nr, nz, BC)
     bnd.halo_faces_z(mass_flux, nz, BC)
     node_flux, node_pre, node_post = (np.zeros((ncz + 1, ncr + 1)) for _ in range(3))
-    node_masses_z(mass_flux, density, volume, node_flux, node_pre, node_post, nr, nz)
+    no_share = np.zeros_like(density)  # no contact offsets: the plain quarters
+    node_masses_z(mass_flux, density, volume, no_share, no_share.copy(), node_flux, node_pre,
+                  node_post, nr, nz)
     j = NG + nr  # the boundary node column
     rows = slice(NG, NG + nz + 1)
     quarter = 0.25 * (mass_pre[NG - 1:NG + nz, j - 1] + mass_pre[NG - 1:NG + nz, j]

@@ -17,10 +17,12 @@ N_TOTALS = 5
 
 
 @njit(cache=True, error_model="numpy")
-def totals(density, energy, vel_r, vel_z, volume, nr, nz, out):
+def totals(density, energy, vel_r, vel_z, volume, share, nr, nz, out):
     """Mass, momentum and energy of the interior cells into `out` (per unit `volume` measure).
 
-    A cell's kinetic energy and momentum use its mass and the mean over its four corner nodes.
+    A cell's kinetic energy and momentum use its mass and the mean over its four corner nodes,
+    weighed as the node masses are: (½ + σ)/2 each for its lower corners and (½ − σ)/2 for its
+    upper ones (`share` = σ, `remap.contact`; σ = 0 adds exactly 0 to the plain quarters).
     """
     out[:] = 0.0
     for i_k in range(nz):
@@ -33,6 +35,16 @@ def totals(density, energy, vel_r, vel_z, volume, nr, nz, out):
             u2 = 0.25 * (vel_r[k, j] ** 2 + vel_r[k, j + 1] ** 2 + vel_r[k + 1, j] ** 2
                          + vel_r[k + 1, j + 1] ** 2 + vel_z[k, j] ** 2 + vel_z[k, j + 1] ** 2
                          + vel_z[k + 1, j] ** 2 + vel_z[k + 1, j + 1] ** 2)
+            sigma = share[k, j]
+            if sigma != 0.0:  # lower row − upper row, times σ/2
+                ur += 0.5 * sigma * (vel_r[k, j] + vel_r[k, j + 1] - vel_r[k + 1, j]
+                                     - vel_r[k + 1, j + 1])
+                uz += 0.5 * sigma * (vel_z[k, j] + vel_z[k, j + 1] - vel_z[k + 1, j]
+                                     - vel_z[k + 1, j + 1])
+                u2 += 0.5 * sigma * (vel_r[k, j] ** 2 + vel_r[k, j + 1] ** 2
+                                     - vel_r[k + 1, j] ** 2 - vel_r[k + 1, j + 1] ** 2
+                                     + vel_z[k, j] ** 2 + vel_z[k, j + 1] ** 2
+                                     - vel_z[k + 1, j] ** 2 - vel_z[k + 1, j + 1] ** 2)
             out[MASS] += m
             out[MOMENTUM_R] += m * ur
             out[MOMENTUM_Z] += m * uz

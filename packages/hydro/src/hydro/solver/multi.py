@@ -40,6 +40,7 @@ from hydro.solver.grid.mixed_state import MaterialState, allocate_materials
 from hydro.solver.lagrange.lagrange_directional import accelerate_directional
 from hydro.solver.lagrange.mixed_lagrange import mix_cells, pdv_mixed
 from hydro.solver.mixed_checks import REASONS, first_bad_cell_mixed
+from hydro.solver.remap.contact import carry_shares_r, contact_shares, detach_z
 from hydro.solver.remap.interface import classify, reconstruct
 from hydro.solver.remap.kinetic_energy import KINETIC_ENERGY_FIX
 from hydro.solver.remap.mixed_remap import (
@@ -86,6 +87,8 @@ class MultiMaterialSimulation(Simulation):
         self.spall_cells = 0
         #: the cell deviator `free_surface_nodes` reads when there is no strength (never used)
         self._no_stress = np.zeros((4, 1, 1))
+        #: the viscosity's q_z before `_detach` (dyne/cm²)
+        self._visc_z_raw = np.zeros_like(self.state.visc_z)
         if fractions is None:
             fractions = initial.region_fractions(scene, allow_void=True)
         self._initial_state(materials, fractions)
@@ -169,31 +172,49 @@ class MultiMaterialSimulation(Simulation):
                                     self.free_nodes, m.nr, m.nz)
         classify(ms.frac0, self.n, ms.owner)
 
+    def _viscosity(self) -> None:
+        """The artificial viscosity of `Simulation._viscosity`, its z-part kept apart
+        (`_visc_z_raw`) for the detached node rows of `_detach`."""
+        s = self.state
+        super()._viscosity()
+        self._visc_z_raw[:] = s.visc_z
+        self._detach()
+
+    def _detach(self) -> None:
+        """q_z of the cells whose material touches one node row only, with the current P
+        (`contact.detach_z`), and its halo."""
+        s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
+        detach_z(s.share, s.pressure, s.visc_r, self._visc_z_raw, s.viscosity, s.visc_z, nr,
+                 nz)
+        bnd.halo_cells(s.visc_z, nr, nz, bc)
+        bnd.halo_cells(s.viscosity, nr, nz, bc)
+
     def _pdv(self, dt: float, predictor: bool) -> None:
         """PdV work of every material (`mixed_lagrange.pdv_mixed`) and the strength's: the
         predictor over dt/2 with the start velocities, then each material's EoS and the P–α
         update to the half step; the corrector over dt with the mean of both velocities,
         then α^{n+1} of the Lagrangian state (its P and c come from `_check` after the remap)."""
         s, ms, m, n = self.state, self.mat, self.mesh, self.n
-        scratch = (ms.owner, ms.change, ms.strain_r, ms.strain_z)
+        scratch = (ms.owner, ms.change, ms.work_change, ms.strain_r, ms.strain_z)
         if predictor:
             pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
                       ms.ener0, ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r,
-                      s.visc_z, m.volume, m.area_r, m.area_z, m.dr, self.ref_density, *scratch,
-                      ms.frac1, ms.rho1, ms.ener1, n, m.nr, m.nz)
+                      s.visc_z, m.volume, m.area_r, m.area_z, m.dr, s.share, self.ref_density,
+                      *scratch, ms.frac1, ms.rho1, ms.ener1, n, m.nr, m.nz)
             if self.strength is not None:  # before the EoS: its work is in E_m
                 self.strength.predictor(s.vel_r0, s.vel_z0, 0.5 * dt, ms.frac0, ms.rho0,
-                                        ms.ener1, m, self.bc)
+                                        ms.ener1, s.share, m, self.bc)
             self._mix(ms.frac1, ms.rho1, ms.ener1, s.density1, s.energy1, update_alpha=True)
             bnd.halo_cells(s.pressure, m.nr, m.nz, self.bc)
+            self._detach()  # with P^{n+½}
             return
         pdv_mixed(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0, ms.rho0, ms.ener0,
                   ms.mat_pressure, ms.mat_soundspeed, s.pressure, s.visc_r, s.visc_z, m.volume,
-                  m.area_r, m.area_z, m.dr, self.ref_density, *scratch, ms.frac1, ms.rho1,
-                  ms.ener1, n, m.nr, m.nz)
+                  m.area_r, m.area_z, m.dr, s.share, self.ref_density, *scratch, ms.frac1,
+                  ms.rho1, ms.ener1, n, m.nr, m.nz)
         if self.strength is not None:
             self.strength.corrector(s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1, dt, ms.frac0,
-                                    ms.rho0, ms.ener1, m)
+                                    ms.rho0, ms.ener1, s.share, m)
         if self.porosity is not None:  # α^{n+1}; its P and c come from `_check`
             self.porosity.update(ms, ms.frac1, ms.rho1, ms.ener1, m, with_state=False)
 
@@ -201,15 +222,16 @@ class MultiMaterialSimulation(Simulation):
         """u^{n+1} of the nodes: pressure and viscosity forces (`lagrange_directional`), the
         strength's, the free-surface nodes of the sides (`free_surface`), then the node halo."""
         s, m, nr, nz, bc = self.state, self.mesh, self.mesh.nr, self.mesh.nz, self.bc
-        accelerate_directional(dt, s.density0, m.volume, s.pressure, s.visc_r, s.visc_z,
-                               m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
-                               nr, nz)
+        accelerate_directional(dt, s.density0, m.volume, s.share, s.pressure, s.visc_r,
+                               s.visc_z, m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1,
+                               s.vel_z1, nr, nz)
         if self.strength is not None:
-            self.strength.forces(dt, s.density0, m, s.vel_r1, s.vel_z1)
+            self.strength.forces(dt, s.density0, s.share, m, s.vel_r1, s.vel_z1)
         if self._free:  # boundary nodes with vacuum beyond (`free_surface`)
             with_stress = self.strength is not None
-            free_surface_nodes(dt, self.free_nodes, s.density0, m.volume, s.pressure, s.visc_r,
-                               s.visc_z, self.strength.cell if with_stress else self._no_stress,
+            free_surface_nodes(dt, self.free_nodes, s.density0, m.volume, s.share, s.pressure,
+                               s.visc_r, s.visc_z,
+                               self.strength.cell if with_stress else self._no_stress,
                                with_stress, m.area_r, m.area_z, m.dr, m.dz, s.vel_r0, s.vel_z0,
                                s.vel_r1, s.vel_z1, nr, nz)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
@@ -277,6 +299,13 @@ class MultiMaterialSimulation(Simulation):
                         s.density1, s.energy1, nr, nz)
         if self.porosity is not None:
             self.porosity.after_sweep(ms, m)
+        if along_r:  # the z-share offsets: carried with the mass, or their targets (`contact`)
+            carry_shares_r(mass_flux, s.density1, s.post_vol, s.share, s.share_new, nr, nz)
+        else:
+            for p in range(n + 1):
+                bnd.halo_cells(ms.frac1[p], nr, nz, bc)
+            contact_shares(ms.frac1, s.vel_z1, n, s.share_new, nr, nz)
+        bnd.halo_cells(s.share_new, nr, nz, bc)
         self._remap_velocities(mass_flux, n_along, halo_faces, node_masses, advect)
         if self.kinetic_energy_fix:
             deposit_kinetic_energy_mixed(s.ke_lost, s.density1, s.post_vol, ms.frac1, ms.ener1,

@@ -164,8 +164,8 @@ class Simulation:
         s, nr, nz, bc = self.state, self.mesh.nr, self.mesh.nz, self.bc
         bnd.halo_cells(s.density1, nr, nz, bc)
         halo_faces(mass_flux, n_along, bc)
-        node_masses(mass_flux, s.density1, s.post_vol, s.node_flux, s.node_mass_pre,
-                    s.node_mass_post, nr, nz)
+        node_masses(mass_flux, s.density1, s.post_vol, s.share, s.share_new, s.node_flux,
+                    s.node_mass_pre, s.node_mass_post, nr, nz)
         for vel in (s.vel_r1, s.vel_z1):
             advect(vel, s.node_flux, s.node_mass_pre, s.node_mass_post, s.mom_flux, s.ke_flux,
                    s.ke_lost, nr, nz, self.slope)
@@ -216,7 +216,8 @@ class Simulation:
         """
         s, m = self.state, self.mesh
         out = np.zeros(diag.N_TOTALS)
-        diag.totals(s.density0, s.energy0, s.vel_r0, s.vel_z0, m.volume, m.nr, m.nz, out)
+        diag.totals(s.density0, s.energy0, s.vel_r0, s.vel_z0, m.volume, s.share, m.nr, m.nz,
+                    out)
         return out * self.measure
 
     @property

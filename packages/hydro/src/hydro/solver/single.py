@@ -85,9 +85,9 @@ class SingleMaterialSimulation(Simulation):
     def _accelerate(self, dt: float) -> None:
         """u^{n+1} of the nodes from the pressure and viscosity forces, then the node halo."""
         s, m, nr, nz, bc = self.state, self.mesh, self.mesh.nr, self.mesh.nz, self.bc
-        accelerate_directional(dt, s.density0, m.volume, s.pressure, s.visc_r, s.visc_z,
-                               m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1, s.vel_z1,
-                               nr, nz)
+        accelerate_directional(dt, s.density0, m.volume, s.share, s.pressure, s.visc_r,
+                               s.visc_z, m.area_r, m.area_z, m.dr, s.vel_r0, s.vel_z0, s.vel_r1,
+                               s.vel_z1, nr, nz)
         bnd.halo_nodes(s.vel_r1, nr, nz, bc, -1.0, 1.0, self.free_nodes)
         bnd.halo_nodes(s.vel_z1, nr, nz, bc, 1.0, -1.0, self.free_nodes)
 

@@ -42,12 +42,23 @@ def _inside(k, j, nr, nz):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _interior_mass(density, volume, k, j, nr, nz):
+def _interior_quarters(density, volume, k, j, nr, nz):
     """A quarter of the mass (g) of the interior cells around node (k, j)."""
     mass = 0.0
     for kc, jc in ((k - 1, j - 1), (k - 1, j), (k, j - 1), (k, j)):
         mass += _inside(kc, jc, nr, nz) * density[kc, jc] * volume[kc, jc]
     return 0.25 * mass
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _interior_mass(density, volume, share, k, j, nr, nz):
+    """The mass (g) node (k, j) takes from the interior cells around it: the quarters shifted
+    by the cells' z-share offsets (`lagrange.node_mass`)."""
+    offset = 0.0
+    for kc, jc, side in ((k - 1, j - 1, -1.0), (k - 1, j, -1.0), (k, j - 1, 1.0), (k, j, 1.0)):
+        offset += side * share[kc, jc] * _inside(kc, jc, nr, nz) * density[kc, jc] \
+            * volume[kc, jc]
+    return _interior_quarters(density, volume, k, j, nr, nz) + 0.5 * offset
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -57,7 +68,7 @@ def _side_node(free, k, j, kind, vacuum, u_normal, into, density, volume, nr, nz
     sides, −1 on the high ones) as a fraction of `U_FREE` (module doc); 1 on a `free` side
     (`vacuum` = 1) whatever the direction; 0 otherwise. Returns 1 if the weight is positive."""
     free[k, j] = 0.0
-    if kind != OUTFLOW or not _interior_mass(density, volume, k, j, nr, nz) > 0.0:
+    if kind != OUTFLOW or not _interior_quarters(density, volume, k, j, nr, nz) > 0.0:
         return 0
     if vacuum > 0.0:
         free[k, j] = 1.0
@@ -91,7 +102,7 @@ def receding_nodes(vel_r, vel_z, density, volume, bc, vacuum, free, nr, nz):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress, area_r,
+def _free_node(dt, density0, volume, share, pressure, visc_r, visc_z, cell_s, with_stress, area_r,
                area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz):
     """u^{n+1} of node (k, j) as `accelerate_directional` and `stress_forces` give it, with
     every ghost cell around it empty (no mass, pressure, viscosity or stress)."""
@@ -99,9 +110,9 @@ def _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stre
     w_lr = _inside(k - 1, j, nr, nz)
     w_ul = _inside(k, j - 1, nr, nz)
     w_ur = _inside(k, j, nr, nz)
-    mass = _interior_mass(density0, volume, k, j, nr, nz)
-    force_r, force_z = node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, k, j,
-                                   w_ll, w_lr, w_ul, w_ur)
+    mass = _interior_mass(density0, volume, share, k, j, nr, nz)
+    force_r, force_z = node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, share,
+                                   k, j, w_ll, w_lr, w_ul, w_ur)
     u = vel_r0[k, j] - 0.5 * dt / mass * force_r
     w = vel_z0[k, j] - 0.5 * dt / mass * force_z
     if with_stress:
@@ -114,7 +125,7 @@ def _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stre
 
 
 @njit(cache=True, error_model="numpy")
-def free_surface_nodes(dt, free, density0, volume, pressure, visc_r, visc_z, cell_s,
+def free_surface_nodes(dt, free, density0, volume, share, pressure, visc_r, visc_z, cell_s,
                        with_stress, area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1,
                        nr, nz):
     """u^{n+1} (cm/s) of the marked boundary nodes (`receding_nodes`) by their own momentum
@@ -125,10 +136,12 @@ def free_surface_nodes(dt, free, density0, volume, pressure, visc_r, visc_z, cel
     for k in range(k0 + 1, k1):
         for j in (j0, j1):
             if free[k, j] > 0.0:
-                _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress,
-                           area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz)
+                _free_node(dt, density0, volume, share, pressure, visc_r, visc_z, cell_s,
+                           with_stress, area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1,
+                           k, j, nr, nz)
     for j in range(j0 + 1, j1):
         for k in (k0, k1):
             if free[k, j] > 0.0:
-                _free_node(dt, density0, volume, pressure, visc_r, visc_z, cell_s, with_stress,
-                           area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1, k, j, nr, nz)
+                _free_node(dt, density0, volume, share, pressure, visc_r, visc_z, cell_s,
+                           with_stress, area_r, area_z, dr, dz, vel_r0, vel_z0, vel_r1, vel_z1,
+                           k, j, nr, nz)

@@ -27,6 +27,7 @@ from hydro.solver.cell_physics import strength_kernels as sk
 from hydro.solver.cell_physics.strength_remap import remap_stress
 from hydro.solver.grid.alloc import zeros
 from hydro.solver.grid.mesh import Mesh
+from hydro.solver.remap.contact import scale_attached
 
 
 @dataclass
@@ -43,33 +44,40 @@ class Strength:
     remap_scratch: np.ndarray
 
     # ---- Lagrangian step --------------------------------------------------------------------
-    def predictor(self, vel_r0, vel_z0, dt_half, frac0, rho0, ener1, mesh: Mesh, bc) -> None:
+    def predictor(self, vel_r0, vel_z0, dt_half, frac0, rho0, ener1, share, mesh: Mesh,
+                  bc) -> None:
         """Stress work of s^n over Δt/2 into E_m; s^{n+½} into `stress1`; the cell deviator
-        Σ f_m s_m^{n+½} with its ghosts (for `forces`)."""
+        Σ f_m s_m^{n+½} with its ghosts (for `forces`). Rates and cell deviator are weighed
+        by the cells' attachment 1 − 2|σ| (`contact.scale_attached`, `share` = σ)."""
         m = mesh
         sk.strain_rates(vel_r0, vel_z0, vel_r0, vel_z0, m.volume, m.area_r, m.dr, m.dz,
                         self.rate, m.nr, m.nz)
+        scale_attached(self.rate, share, m.nr, m.nz)
         sk.add_stress_work(dt_half, self.rate, self.stress0, frac0, rho0, self.mat, ener1, m.nr,
                            m.nz)
         sk.update_stress(dt_half, self.rate, self.stress0, self.stress0, frac0, self.mat,
                          self.shear, self.yield_strength, self.stress1, m.nr, m.nz)
         sk.cell_stress(frac0, self.stress1, self.mat, self.cell, m.nr, m.nz)
+        scale_attached(self.cell, share, m.nr, m.nz)
         for c in range(sk.N_STRESS):
             self._halo(self.cell[c], c, mesh, bc)
 
-    def forces(self, dt, density0, mesh: Mesh, vel_r1, vel_z1) -> None:
-        """Node accelerations of the cell deviator (after the pressure and viscosity's)."""
+    def forces(self, dt, density0, share, mesh: Mesh, vel_r1, vel_z1) -> None:
+        """Node accelerations of the cell deviator (after the pressure and viscosity's; the
+        same node masses, `share` the cells' z-share offsets)."""
         m = mesh
-        sk.stress_forces(dt, density0, m.volume, self.cell, m.area_r, m.dr, m.dz, vel_r1,
+        sk.stress_forces(dt, density0, m.volume, share, self.cell, m.area_r, m.dr, m.dz, vel_r1,
                          vel_z1, m.nr, m.nz)
 
-    def corrector(self, vel_r0, vel_z0, vel_r1, vel_z1, dt, frac0, rho0, ener1,
+    def corrector(self, vel_r0, vel_z0, vel_r1, vel_z1, dt, frac0, rho0, ener1, share,
                   mesh: Mesh) -> None:
         """Stress work of s^{n+½} over Δt with the mean velocity (the transpose of `forces`,
-        so total energy is conserved) into E_m; then s^{n+1} from s^n, rotated with s^{n+½}."""
+        so total energy is conserved) into E_m; then s^{n+1} from s^n, rotated with s^{n+½};
+        the rates weighed as in `predictor`."""
         m = mesh
         sk.strain_rates(vel_r0, vel_z0, vel_r1, vel_z1, m.volume, m.area_r, m.dr, m.dz,
                         self.rate, m.nr, m.nz)
+        scale_attached(self.rate, share, m.nr, m.nz)
         sk.add_stress_work(dt, self.rate, self.stress1, frac0, rho0, self.mat, ener1, m.nr,
                            m.nz)
         sk.update_stress(dt, self.rate, self.stress0, self.stress1, frac0, self.mat, self.shear,

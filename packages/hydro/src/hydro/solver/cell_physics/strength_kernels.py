@@ -225,7 +225,8 @@ def stress_node_forces(s, volume, area_r, dr, dz, k, j, w_ll, w_lr, w_ul, w_ur):
 
 
 @njit(cache=True, error_model="numpy")
-def stress_forces(dt, density0, volume, cell_s, area_r, dr, dz, vel_r1, vel_z1, nr, nz):
+def stress_forces(dt, density0, volume, share, cell_s, area_r, dr, dz, vel_r1, vel_z1, nr,
+                  nz):
     """u¹ −= Δt/m_node Σ_cells ∂(W/Δt)/∂ū (cm/s): the deviatoric stress's node forces, added
     after `lagrange_directional.accelerate_directional` (same node mass, ghost cells included;
     a node with no mass keeps its velocity)."""
@@ -233,7 +234,7 @@ def stress_forces(dt, density0, volume, cell_s, area_r, dr, dz, vel_r1, vel_z1, 
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
-            mass = node_mass(density0, volume, k, j)
+            mass = node_mass(density0, volume, share, k, j)
             step = dt / mass if mass > 0.0 else 0.0  # a node in void keeps its velocity
             f_r, f_z = stress_node_forces(cell_s, volume, area_r, dr, dz, k, j, 1.0, 1.0, 1.0,
                                           1.0)

@@ -14,8 +14,10 @@ or material axis):
   (`interface.classify`), for the pure-cell fast paths;
 * ``vflux_*``, ``mflux_*``, ``eflux_*`` (n, faces): volume (cm³), mass (g) and internal energy
   (erg) of each material through the faces in one sweep;
-* ``change``, ``strain_r``, ``strain_z`` (cells): the Lagrangian volume change of each cell and
-  its uniaxial parts (`mixed_lagrange.pdv_mixed`);
+* ``change``, ``work_change``, ``strain_r``, ``strain_z`` (cells): the Lagrangian volume
+  change of each cell, the change its pressure works on (the r-faces moving with the node rows
+  its material touches, `remap.contact`) and the uniaxial parts of the work
+  (`mixed_lagrange.pdv_mixed`);
 * ``vol_after``, ``mass_after``, ``energy_after`` (n, cells): each material's volume, mass and
   energy after a sweep's fluxes (`mixed_remap.material_update`);
 * ``alpha0/1`` (n, …): distension α_m of each material (α0 of a porous material where it is
@@ -64,6 +66,7 @@ class MaterialState:
     mflux_z: np.ndarray
     eflux_z: np.ndarray
     change: np.ndarray
+    work_change: np.ndarray
     strain_r: np.ndarray
     strain_z: np.ndarray
     vol_after: np.ndarray
@@ -100,7 +103,8 @@ def allocate_materials(mesh: Mesh, n: int) -> MaterialState:
         "line_b": phases, "line_d": phases, "vflux_r": (n, ncz, ncr + 1),
         "mflux_r": (n, ncz, ncr + 1), "eflux_r": (n, ncz, ncr + 1),
         "vflux_z": (n, ncz + 1, ncr), "mflux_z": (n, ncz + 1, ncr),
-        "eflux_z": (n, ncz + 1, ncr), "change": (ncz, ncr), "strain_r": (ncz, ncr),
+        "eflux_z": (n, ncz + 1, ncr), "change": (ncz, ncr), "work_change": (ncz, ncr),
+        "strain_r": (ncz, ncr),
         "strain_z": (ncz, ncr), "vol_after": cells, "mass_after": cells,
         "energy_after": cells, "alpha0": cells, "alpha1": cells, "pres_old": cells,
         "aflux_r": (n, ncz, ncr + 1), "aflux_z": (n, ncz + 1, ncr), "amass_after": cells,

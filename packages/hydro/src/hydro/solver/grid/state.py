@@ -26,7 +26,9 @@ class State:
     and during the remap), ``energy0/1`` (specific internal energy, erg/g), ``pressure``
     (dyne/cm²), ``soundspeed`` (cm/s), ``viscosity`` (artificial viscous pressure, dyne/cm²;
     ``visc_r``, ``visc_z`` its uniaxial parts, `viscosity.directional_viscosity`),
-    ``pre_vol``/``post_vol`` (cm³, a remap sweep's volumes). Node-centred: ``vel_r0/1``,
+    ``pre_vol``/``post_vol`` (cm³, a remap sweep's volumes), ``share`` (the z-share offset σ of
+    the cell's mass between its node rows, `remap.contact`; 0 on the single-material path)
+    and ``share_new`` (its next value, scratch). Node-centred: ``vel_r0/1``,
     ``vel_z0/1`` (cm/s), ``node_mass_pre/post`` (g), ``node_flux`` (g), ``ke_flux`` and
     ``ke_lost`` (erg: kinetic energy through the dual faces, and lost by the remap). Face-centred:
     ``vol_flux_r/z`` (cm³ swept in one step), ``mass_flux_r/z`` (g), ``energy_flux_r/z`` (erg),
@@ -45,6 +47,8 @@ class State:
     visc_z: np.ndarray
     pre_vol: np.ndarray
     post_vol: np.ndarray
+    share: np.ndarray
+    share_new: np.ndarray
     vel_r0: np.ndarray
     vel_z0: np.ndarray
     vel_r1: np.ndarray
@@ -65,7 +69,7 @@ class State:
 
 
 _CELL = ("density0", "density1", "energy0", "energy1", "pressure", "soundspeed", "viscosity",
-         "visc_r", "visc_z", "pre_vol", "post_vol")
+         "visc_r", "visc_z", "pre_vol", "post_vol", "share", "share_new")
 _NODE = ("vel_r0", "vel_z0", "vel_r1", "vel_z1", "node_mass_pre", "node_mass_post",
          "node_flux", "mom_flux", "ke_flux", "ke_lost")
 _FACE_R = ("vol_flux_r", "mass_flux_r", "energy_flux_r")

@@ -20,10 +20,17 @@ from numba import njit
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def node_mass(density, volume, k, j):
+def node_mass(density, volume, share, k, j):
     """Mass (g, per radian or per cm) of node (k, j): a quarter of each of its four cells'
-    (ghost cells included)."""
-    return 0.25 * (density[k - 1, j - 1] * volume[k - 1, j - 1]
-                   + density[k - 1, j] * volume[k - 1, j]
-                   + density[k, j] * volume[k, j]
-                   + density[k, j - 1] * volume[k, j - 1])
+    (ghost cells included), shifted by the cells' z-share offsets σ (`remap.contact`: + σm/2
+    from the two cells above the node, − σm/2 from the two below; σ = 0 adds exactly 0)."""
+    quarters = 0.25 * (density[k - 1, j - 1] * volume[k - 1, j - 1]
+                       + density[k - 1, j] * volume[k - 1, j]
+                       + density[k, j] * volume[k, j]
+                       + density[k, j - 1] * volume[k, j - 1])
+    return quarters + 0.5 * (share[k, j - 1] * density[k, j - 1] * volume[k, j - 1]
+                             + share[k, j] * density[k, j] * volume[k, j]
+                             - share[k - 1, j - 1] * density[k - 1, j - 1] * volume[k - 1, j - 1]
+                             - share[k - 1, j] * density[k - 1, j] * volume[k - 1, j])
+
+

@@ -57,18 +57,23 @@ def pdv_directional(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, density0, energ
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, k, j, w_ll, w_lr, w_ul,
-                w_ur):
+def node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, share, k, j, w_ll, w_lr,
+                w_ul, w_ur):
     """(F_r, F_z) of the pressure and the uniaxial q_r, q_z on node (k, j), twice the force
     (the callers take half the step): each of its four cells (k − 1, j − 1), (k − 1, j),
     (k, j − 1), (k, j) weighted by w_ll, w_lr, w_ul, w_ur — 1, or 0 for a ghost cell that is
-    vacuum (`free_surface`)."""
-    force_r = (area_r[k, j] * (w_ur * pressure[k, j] - w_ul * pressure[k, j - 1])
-               + area_r[k - 1, j] * (w_lr * pressure[k - 1, j]
-                                     - w_ll * pressure[k - 1, j - 1])
-               + (w_ur * volume[k, j] * visc_r[k, j] - w_ul * volume[k, j - 1] * visc_r[k, j - 1]
-                  + w_lr * volume[k - 1, j] * visc_r[k - 1, j]
-                  - w_ll * volume[k - 1, j - 1] * visc_r[k - 1, j - 1]) / dr)
+    vacuum (`free_surface`). A cell's r-faces push its two node rows as the rows share its mass
+    (`remap.contact`): 1 + 2σ on its lower row, 1 − 2σ on its upper (σ = 0: exactly 1)."""
+    r_ll = w_ll * (1.0 - 2.0 * share[k - 1, j - 1])
+    r_lr = w_lr * (1.0 - 2.0 * share[k - 1, j])
+    r_ul = w_ul * (1.0 + 2.0 * share[k, j - 1])
+    r_ur = w_ur * (1.0 + 2.0 * share[k, j])
+    force_r = (area_r[k, j] * (r_ur * pressure[k, j] - r_ul * pressure[k, j - 1])
+               + area_r[k - 1, j] * (r_lr * pressure[k - 1, j]
+                                     - r_ll * pressure[k - 1, j - 1])
+               + (r_ur * volume[k, j] * visc_r[k, j] - r_ul * volume[k, j - 1] * visc_r[k, j - 1]
+                  + r_lr * volume[k - 1, j] * visc_r[k - 1, j]
+                  - r_ll * volume[k - 1, j - 1] * visc_r[k - 1, j - 1]) / dr)
     p_ll = w_ll * (pressure[k - 1, j - 1] + visc_z[k - 1, j - 1])
     p_lr = w_lr * (pressure[k - 1, j] + visc_z[k - 1, j])
     p_ul = w_ul * (pressure[k, j - 1] + visc_z[k, j - 1])
@@ -78,19 +83,21 @@ def node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, k, j, w_ll
 
 
 @njit(cache=True, error_model="numpy")
-def accelerate_directional(dt, density0, volume, pressure, visc_r, visc_z, area_r, area_z, dr,
-                           vel_r0, vel_z0, vel_r1, vel_z1, nr, nz):
+def accelerate_directional(dt, density0, volume, share, pressure, visc_r, visc_z, area_r, area_z,
+                           dr, vel_r0, vel_z0, vel_r1, vel_z1, nr, nz):
     """u^{n+1} (cm/s) at interior and boundary nodes from the gradient of P^{n+½} and of q_r, q_z.
 
-    Node mass: a quarter of each of the four surrounding cells' mass (ghost cells included).
+    Node mass: a quarter of each of the four surrounding cells' mass (ghost cells included),
+    shifted by their z-share offsets `share` (`lagrange.node_mass`; zeros off the
+    multi-material path).
     """
     for i_k in range(nz + 1):
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
-            mass = node_mass(density0, volume, k, j)
+            mass = node_mass(density0, volume, share, k, j)
             step = 0.5 * dt / mass if mass > 0.0 else 0.0  # a node in void keeps its velocity
             force_r, force_z = node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr,
-                                           k, j, 1.0, 1.0, 1.0, 1.0)
+                                           share, k, j, 1.0, 1.0, 1.0, 1.0)
             vel_r1[k, j] = vel_r0[k, j] - step * force_r
             vel_z1[k, j] = vel_z0[k, j] - step * force_z

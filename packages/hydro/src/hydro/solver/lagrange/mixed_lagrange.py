@@ -111,33 +111,55 @@ def _volume_changes(frac0, rho0, mat_p, mat_c, n, k, j, v0, dv_mat, dv):
     return fmat
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _r_face_velocity(vel_r_a, vel_r_b, sigma, k, j):
+    """ū (cm/s) of the r-face at node column j of cell row k as the cell's material sees it: the
+    mean of its two nodes, each weighted by its row's share of the cell's mass, ½ + σ below and
+    ½ − σ above (`remap.contact`; the transpose of `lagrange_directional.node_forces`'
+    r-weights). σ = 0: the plain mean, bit for bit."""
+    if sigma == 0.0:
+        return 0.25 * (vel_r_a[k, j] + vel_r_a[k + 1, j] + vel_r_b[k, j] + vel_r_b[k + 1, j])
+    return 0.5 * ((0.5 + sigma) * (vel_r_a[k, j] + vel_r_b[k, j])
+                  + (0.5 - sigma) * (vel_r_a[k + 1, j] + vel_r_b[k + 1, j]))
+
+
 @njit(cache=True, error_model="numpy")
-def _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, change,
-             strain_r, strain_z, nr, nz):
-    """Volume change ΔV (cm³) of every interior cell and its uniaxial parts: the r-strain
-    Δt A_c (ū_right − ū_left) without the hoop part (A_c = V/Δr) and the z-faces' change, as in
-    `lagrange_directional.pdv_directional`."""
+def _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, share,
+             change, work_change, strain_r, strain_z, nr, nz):
+    """Volume change ΔV (cm³) of every interior cell, as the remap's face fluxes sweep it (the
+    faces' plain mean velocities, as `lagrange_directional.pdv_directional`), and what the
+    pressure and q_r work on: ΔV_w and the r-strain Δt A_c (ū_right − ū_left) without the hoop
+    part (A_c = V/Δr), with the r-faces moving as the node rows the cell's material touches
+    (`_r_face_velocity`, z-share offsets `share`), the transpose of the node forces, so that
+    total energy is conserved; ΔV_w = ΔV where σ = 0. The z-faces' change is the same in both."""
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
-            u_left = 0.25 * (vel_r_a[k, j] + vel_r_a[k + 1, j] + vel_r_b[k, j] + vel_r_b[k + 1, j])
-            u_right = 0.25 * (vel_r_a[k, j + 1] + vel_r_a[k + 1, j + 1] + vel_r_b[k, j + 1]
-                              + vel_r_b[k + 1, j + 1])
+            sigma = share[k, j]
+            u_left = _r_face_velocity(vel_r_a, vel_r_b, sigma, k, j)
+            u_right = _r_face_velocity(vel_r_a, vel_r_b, sigma, k, j + 1)
             bottom = area_z[k, j] * 0.25 * (vel_z_a[k, j] + vel_z_a[k, j + 1]
                                             + vel_z_b[k, j] + vel_z_b[k, j + 1])
             top = area_z[k + 1, j] * 0.25 * (vel_z_a[k + 1, j] + vel_z_a[k + 1, j + 1]
                                              + vel_z_b[k + 1, j] + vel_z_b[k + 1, j + 1])
             dz_change = dt_frac * (top - bottom)
-            change[k, j] = dt_frac * (area_r[k, j + 1] * u_right - area_r[k, j] * u_left) \
+            work_change[k, j] = dt_frac * (area_r[k, j + 1] * u_right - area_r[k, j] * u_left) \
                 + dz_change
             strain_r[k, j] = dt_frac * volume[k, j] / dr * (u_right - u_left)
             strain_z[k, j] = dz_change
+            if sigma == 0.0:
+                change[k, j] = work_change[k, j]
+            else:
+                u_left = _r_face_velocity(vel_r_a, vel_r_b, 0.0, k, j)
+                u_right = _r_face_velocity(vel_r_a, vel_r_b, 0.0, k, j + 1)
+                change[k, j] = dt_frac * (area_r[k, j + 1] * u_right
+                                          - area_r[k, j] * u_left) + dz_change
 
 
 @njit(cache=True, error_model="numpy")
-def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, strain_r, strain_z, owner,
-               ref, f1, r1, e1, nr, nz):
+def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, work_change, strain_r, strain_z,
+               owner, ref, f1, r1, e1, nr, nz):
     """Material m in the cells one material fills: the filler takes the whole ΔV (as
     `lagrange_directional.pdv_directional`), traces of others keep their volume; mixed cells
     are left alone."""
@@ -155,7 +177,8 @@ def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, strain_r, strai
                 mass = r0[k, j] * vm
                 f1[k, j] = (vm + ch) / (v0 + ch)
                 r1[k, j] = mass / (vm + ch)
-                work = p[k, j] * ch + visc_r[k, j] * strain_r[k, j] + visc_z[k, j] * strain_z[k, j]
+                work = p[k, j] * work_change[k, j] + visc_r[k, j] * strain_r[k, j] \
+                    + visc_z[k, j] * strain_z[k, j]
                 e1[k, j] = e0[k, j] - work / mass
             elif f > 0.0:
                 f1[k, j] = vm / (v0 + ch)
@@ -213,8 +236,8 @@ def _empty_cell(frac0, frac1, rho1, ener1, ref_density, n, k, j, v0, change):
 
 @njit(cache=True, error_model="numpy")
 def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, mat_p, mat_c,
-              pressure, visc_r, visc_z, volume, area_r, area_z, dr, ref_density, owner, change,
-              strain_r, strain_z, frac1, rho1, ener1, n, nr, nz):
+              pressure, visc_r, visc_z, volume, area_r, area_z, dr, share, ref_density, owner,
+              change, work_change, strain_r, strain_z, frac1, rho1, ener1, n, nr, nz):
     """Per-material f, ρ_m (g/cm³), E_m (erg/g) after the cell volume change (module doc).
 
     Velocities and `dt_frac` as in `lagrange_directional.pdv_directional` (predictor: u^n twice,
@@ -223,15 +246,16 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
     cell that one material fills (`owner`, `interface.classify`) takes the single-material
     update, in per-material passes. The artificial viscosity is the uniaxial q_r, q_z of
     `lagrange_directional` (its work q_r ΔV_r' + q_z ΔV_z heats the materials of a mixed cell by
-    volume share); `change`, `strain_r`, `strain_z` (cells) are scratch arrays.
+    volume share); `change`, `work_change`, `strain_r`, `strain_z` (cells) are scratch arrays
+    (`_changes`: the pressure works on `work_change`, the volumes follow `change`).
     """
-    _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, change,
-             strain_r, strain_z, nr, nz)
+    _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, share,
+             change, work_change, strain_r, strain_z, nr, nz)
     dv = np.empty(n)
     for m in range(n):
         _pure_pass(m, frac0[m], rho0[m], ener0[m], mat_p[m], visc_r, visc_z, volume, change,
-                   strain_r, strain_z, owner, ref_density[m], frac1[m], rho1[m], ener1[m], nr,
-                   nz)
+                   work_change, strain_r, strain_z, owner, ref_density[m], frac1[m], rho1[m],
+                   ener1[m], nr, nz)
     for i_k in range(nz):
         k = NG + i_k
         for i_j in range(nr):
@@ -243,7 +267,9 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
                                                          n, k, j, v0, change[k, j]):
                 continue
             else:
-                visc_work = visc_r[k, j] * strain_r[k, j] + visc_z[k, j] * strain_z[k, j]
+                # the closure's residual then holds −P ΔV_w − q work (`_changes`)
+                visc_work = visc_r[k, j] * strain_r[k, j] + visc_z[k, j] * strain_z[k, j] \
+                    + pressure[k, j] * (work_change[k, j] - change[k, j])
                 _mixed_cell(frac0, rho0, ener0, mat_p, mat_c, pressure[k, j], visc_work, v0,
                             change[k, j], ref_density, frac1, rho1, ener1, n, k, j, dv)
 

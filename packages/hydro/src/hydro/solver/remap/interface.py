@@ -119,6 +119,29 @@ def _dead_zone(x):
     return math.copysign(max(abs(x) - NORMAL_EPS, 0.0) / (1.0 - NORMAL_EPS), x)
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def phase_line(f, k, j, full):
+    """(a, b, d) of the phase with fraction array `f` in cell (k, j) (`reconstruct`; `full`
+    the gradient from which its line counts fully): zeros for an absent or full phase or one
+    without a gradient."""
+    a = 0.0
+    b = 0.0
+    d = 0.0
+    fc = f[k, j]
+    if FRAC_EPS < fc < 1.0 - FRAC_EPS:
+        gx, gy = _youngs(f, k, j)
+        norm = abs(gx) + abs(gy)
+        if norm > 0.0:
+            a = _dead_zone(-gx / norm)
+            b = _dead_zone(-gy / norm)
+            unit = abs(a) + abs(b)
+            a, b = a / unit, b / unit
+            d = line_constant(a, b, fc)
+            weight = min(norm / full, 1.0)  # blend toward uniform (module doc)
+            a, b = weight * a, weight * b
+    return a, b, d
+
+
 @njit(cache=True, error_model="numpy")
 def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
     """Interface line (a, b, d) of every phase in the mixed cells (`owner` = `MIXED`, from
@@ -138,23 +161,8 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
             if owner[k, j] != MIXED:
                 continue
             for p in range(nphase):
-                f = frac[p]
-                a = 0.0
-                b = 0.0
-                d = 0.0
-                fc = f[k, j]
-                if FRAC_EPS < fc < 1.0 - FRAC_EPS:
-                    gx, gy = _youngs(f, k, j)
-                    norm = abs(gx) + abs(gy)
-                    if norm > 0.0:
-                        a = _dead_zone(-gx / norm)
-                        b = _dead_zone(-gy / norm)
-                        unit = abs(a) + abs(b)
-                        a, b = a / unit, b / unit
-                        d = line_constant(a, b, fc)
-                        full = VOID_GRAD_FULL if p == void else GRAD_FULL
-                        weight = min(norm / full, 1.0)  # blend toward uniform (doc)
-                        a, b = weight * a, weight * b
+                full = VOID_GRAD_FULL if p == void else GRAD_FULL
+                a, b, d = phase_line(frac[p], k, j, full)
                 line_a[p, k, j] = a
                 line_b[p, k, j] = b
                 line_d[p, k, j] = d

@@ -3,11 +3,14 @@
 Each sweep follows the cell sweep of the same direction. The dual (node-centred) cells exchange
 mass through dual faces at the cell centres: the mass flux through dual face n (between nodes n
 and n + 1) is the mean of the four cell-face mass fluxes around it. The node mass after the
-sweep is a quarter of its four cells' mass (the cells' post-sweep density × post-sweep
-volume), and before it that minus the net dual inflow. Each velocity component is then
-advected with those mass fluxes and van Leer limited face values, so momentum is conserved to
-round-off in the interior. `slope` (0 for `[solver] remap_order = 1`, `remap` module doc)
-leaves the donor node's velocity.
+sweep is a quarter of its four cells' mass (the cells' post-sweep density × post-sweep volume),
+and before it that minus the net dual inflow. Where a void gap separates a cell's material from
+one of its node rows (`contact`), the cell's z-share offset σ moves mass between its rows: node
+masses shift by ± σm/2 and the dual fluxes carry the change of σm, so the two stay consistent;
+σ = 0 everywhere gives the plain scheme bit for bit. Each velocity component is then advected
+with those mass fluxes and van Leer limited face values, so momentum is conserved to round-off
+in the interior. `slope` (0 for `[solver] remap_order = 1`, `remap` module doc) leaves the
+donor node's velocity.
 """
 
 from numba import njit
@@ -20,44 +23,102 @@ from hydro.solver.remap.remap import van_leer
 EMPTIED = 1.0e-9
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _offset_mass(share, density, post_vol, k, j):
+    """σ m (g) of cell (k, j): its lower node row's mass above the even half (`contact`)."""
+    return share[k, j] * density[k, j] * post_vol[k, j]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _node_mass_post(density, post_vol, share, n, j):
+    """Node (n, j)'s mass (g) after a sweep: the quarters of its four cells, shifted by the
+    cells' z-share offsets (`contact`; 0 gives the plain quarters bit for bit)."""
+    quarters = 0.25 * (density[n - 1, j - 1] * post_vol[n - 1, j - 1]
+                       + density[n - 1, j] * post_vol[n - 1, j]
+                       + density[n, j - 1] * post_vol[n, j - 1]
+                       + density[n, j] * post_vol[n, j])
+    return quarters + 0.5 * (_offset_mass(share, density, post_vol, n, j - 1)
+                             + _offset_mass(share, density, post_vol, n, j)
+                             - _offset_mass(share, density, post_vol, n - 1, j - 1)
+                             - _offset_mass(share, density, post_vol, n - 1, j))
+
+
 @njit(cache=True, error_model="numpy")
-def node_masses_r(mass_flux_r, density, post_vol, node_flux, node_mass_pre, node_mass_post, nr,
-                  nz):
-    """Dual-face mass fluxes (g) and node masses before and after an r-sweep."""
+def node_masses_r(mass_flux_r, density, post_vol, share, share_new, node_flux, node_mass_pre,
+                  node_mass_post, nr, nz):
+    """Dual-face mass fluxes (g) and node masses before and after an r-sweep.
+
+    The z-share offset σ of each cell (`contact`) moves with the mass: the mass through an
+    r-face carries its donor's σ, G = σ_donor F, into the acceptor (`contact.carry_shares_r`
+    gives the new σ, `share_new`), and the part of it in the donor's lower node row crosses
+    the dual faces with it. `share` is updated to `share_new`.
+    """
+    ncr = density.shape[1]
     for i_k in range(nz + 1):
         k = NG + i_k
         for n in range(node_flux.shape[1] - 1):
-            node_flux[k, n] = 0.25 * (mass_flux_r[k - 1, n] + mass_flux_r[k, n]
-                                      + mass_flux_r[k - 1, n + 1] + mass_flux_r[k, n + 1])
+            flux = 0.25 * (mass_flux_r[k - 1, n] + mass_flux_r[k, n]
+                           + mass_flux_r[k - 1, n + 1] + mass_flux_r[k, n + 1])
+            if n >= 1 and n + 1 < ncr:
+                flux += 0.5 * (_sigma_flux(mass_flux_r, share, k, n)
+                               - _sigma_flux(mass_flux_r, share, k - 1, n))
+            node_flux[k, n] = flux
+    share[:] = share_new
+    for i_k in range(nz + 1):
+        k = NG + i_k
         for i_n in range(node_flux.shape[1] - 2):
             n = 1 + i_n
-            post = 0.25 * (density[k - 1, n - 1] * post_vol[k - 1, n - 1]
-                           + density[k - 1, n] * post_vol[k - 1, n]
-                           + density[k, n - 1] * post_vol[k, n - 1]
-                           + density[k, n] * post_vol[k, n])
+            post = _node_mass_post(density, post_vol, share, k, n)
             node_mass_post[k, n] = post
             node_mass_pre[k, n] = post - node_flux[k, n - 1] + node_flux[k, n]
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _sigma_flux(mass_flux_r, share, k, n):
+    """G of the two r-faces of cell (k, n) (g): each face's mass flux times its donor's σ."""
+    f_lo, f_hi = mass_flux_r[k, n], mass_flux_r[k, n + 1]
+    g_lo = f_lo * (share[k, n - 1] if f_lo > 0.0 else share[k, n])
+    g_hi = f_hi * (share[k, n] if f_hi > 0.0 else share[k, n + 1])
+    return g_lo + g_hi
+
+
 @njit(cache=True, error_model="numpy")
-def node_masses_z(mass_flux_z, density, post_vol, node_flux, node_mass_pre, node_mass_post, nr,
-                  nz):
-    """Dual-face mass fluxes (g) and node masses before and after a z-sweep."""
+def node_masses_z(mass_flux_z, density, post_vol, share, share_new, node_flux, node_mass_pre,
+                  node_mass_post, nr, nz):
+    """Dual-face mass fluxes (g) and node masses before and after a z-sweep.
+
+    Each cell's z-share offset goes from σ (`share`) to its target σ* (`share_new`,
+    `contact.contact_shares`); the mass that changes node row, Δ(σ m), crosses the cell
+    centre's dual face with the rest. `share` is updated to σ*.
+    """
     for n in range(node_flux.shape[0] - 1):
         for i_j in range(nr + 1):
             j = NG + i_j
-            node_flux[n, j] = 0.25 * (mass_flux_z[n, j - 1] + mass_flux_z[n, j]
-                                      + mass_flux_z[n + 1, j - 1] + mass_flux_z[n + 1, j])
+            flux = 0.25 * (mass_flux_z[n, j - 1] + mass_flux_z[n, j]
+                           + mass_flux_z[n + 1, j - 1] + mass_flux_z[n + 1, j])
+            flux -= 0.5 * (_offset_change(mass_flux_z, density, post_vol, share, share_new, n,
+                                          j - 1)
+                           + _offset_change(mass_flux_z, density, post_vol, share, share_new,
+                                            n, j))
+            node_flux[n, j] = flux
+    share[:] = share_new
     for i_n in range(node_flux.shape[0] - 2):
         n = 1 + i_n
         for i_j in range(nr + 1):
             j = NG + i_j
-            post = 0.25 * (density[n - 1, j - 1] * post_vol[n - 1, j - 1]
-                           + density[n - 1, j] * post_vol[n - 1, j]
-                           + density[n, j - 1] * post_vol[n, j - 1]
-                           + density[n, j] * post_vol[n, j])
+            post = _node_mass_post(density, post_vol, share, n, j)
             node_mass_post[n, j] = post
             node_mass_pre[n, j] = post - node_flux[n - 1, j] + node_flux[n, j]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _offset_change(mass_flux_z, density, post_vol, share, share_new, k, j):
+    """Δ(σ m) (g) of cell (k, j) over a z-sweep: σ* m_post − σ m_pre."""
+    if share[k, j] == 0.0 and share_new[k, j] == 0.0:
+        return 0.0
+    post = density[k, j] * post_vol[k, j]
+    pre = post - mass_flux_z[k, j] + mass_flux_z[k + 1, j]
+    return share_new[k, j] * post - share[k, j] * pre
 
 
 @njit(cache=True, error_model="numpy")
