@@ -60,16 +60,17 @@ mismatch:                      # Tillotson aluminium (pipeline/mismatch.py), a m
   box_experiments: [r2p_clean] # its posterior on the clean radiographs of the same runs too
 report:
   simulator_error: >-
-    16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.017 g/cm³ (high
-    speed) and 0.013 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Flyer plate:
-    accuracy against cost")
+    16 × 122 is the coarsest row of the accuracy-against-cost table: L1 0.021 g/cm³ (high
+    speed) and 0.014 (low) from the 128 × 976 reference at 12 µs (BENCHMARKS.md "Hydro:
+    flyer-plate accuracy against cost")
   continuity: >-
     simulator continuity floor at this grid: a 1e-9 relative change of any of the
-    nine aluminium parameters moves the aluminium density by at most 1.4e-7 g/cm³ RMS (3.1e-6
-    in a cell) at 4, 8 and 12 µs, at every speed; the response is linear (1e-6 / 1e-9 ratio
-    100-10,000) in 27 of 27 cases at 4 and 8 µs and 25 of 27 at 12 µs (low speed, s and
-    gamma0: the porous sample's spall at its tension limit next to the case wall)
-    (packages/hydro/docs/solver.md "Continuity")
+    nine aluminium parameters, at the box's centre and its all-minimum and all-maximum
+    corners, moves the aluminium density by at most 8.3e-9 g/cm³ RMS (1.4e-7 in a cell) at
+    4, 8 and 12 µs, at every speed; the response is linear (1e-6 / 1e-9 ratio 100-10,000) in
+    81 of 81 cases at 4 and 8 µs and 80 of 81 at 12 µs (medium speed, all-minimum corner, s:
+    ratio 89 at an RMS of 5.9e-12, the round-off floor) (BENCHMARKS.md "Continuity, the
+    whole sweep at 16 × 122")
   domain: >-
     the paper's domain (r ≤ 1.6 cm) with the case faces as free sides (vacuum beyond);
     widening it with void to r = 2.4 cm moves the aluminium density at 12 µs by 0.20 g/cm³
