@@ -53,14 +53,26 @@ GAP_SOLID = 0.5
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _band_content(frac, n, k, j, y0, y1):
-    """Share of the band [0, 1] × [y0, y1] of cell (k, j) that its materials fill (≤ 1), from
-    their PLIC lines in the current fractions."""
-    filled = 0.0
+def _band_contents(frac, n, k, j):
+    """Shares (≤ 1 each) of the bottom and top bands of cell (k, j), `CONTACT_BAND` high, that
+    its materials fill, from their PLIC lines in the current fractions (one line each)."""
+    low, high = 0.0, 0.0
     for m in range(n):
         a, b, d = phase_line(frac[m], k, j, GRAD_FULL)
-        filled += slab_fraction(frac[m, k, j], a, b, d, 0.0, 1.0, y0, y1)
-    return min(filled, 1.0)
+        f = frac[m, k, j]
+        low += slab_fraction(f, a, b, d, 0.0, 1.0, 0.0, CONTACT_BAND)
+        high += slab_fraction(f, a, b, d, 0.0, 1.0, 1.0 - CONTACT_BAND, 1.0)
+    return min(low, 1.0), min(high, 1.0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def donor_share_fluxes(mass_flux_r, share, k, j):
+    """(G_low, G_high) (g) of cell (k, j)'s two r-faces: each face's mass flux times its donor
+    cell's σ, the σ m an r-sweep carries across it."""
+    f_lo, f_hi = mass_flux_r[k, j], mass_flux_r[k, j + 1]
+    g_lo = f_lo * (share[k, j - 1] if f_lo > 0.0 else share[k, j])
+    g_hi = f_hi * (share[k, j] if f_hi > 0.0 else share[k, j + 1])
+    return g_lo, g_hi
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -89,8 +101,8 @@ def contact_shares(frac, vel_z, n, target, nr, nz):
             if f_void <= FRAC_EPS or f_void >= 1.0 - FRAC_EPS:
                 continue
             solid = 1.0 - f_void
-            c_lo = _band_content(frac, n, k, j, 0.0, CONTACT_BAND) / solid
-            c_hi = _band_content(frac, n, k, j, 1.0 - CONTACT_BAND, 1.0) / solid
+            low, high = _band_contents(frac, n, k, j)
+            c_lo, c_hi = low / solid, high / solid
             offset = (c_lo + SHARE_EPS) / (c_lo + c_hi + 2.0 * SHARE_EPS) - 0.5
             below, above = _gap_weight(frac[n, k - 1, j]), _gap_weight(frac[n, k + 1, j])
             target[k, j] = offset * (below if offset < 0.0 else above) \
@@ -107,11 +119,9 @@ def carry_shares_r(mass_flux_r, density, post_vol, share, share_new, nr, nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
-            f_lo, f_hi = mass_flux_r[k, j], mass_flux_r[k, j + 1]
-            g_lo = f_lo * (share[k, j - 1] if f_lo > 0.0 else share[k, j])
-            g_hi = f_hi * (share[k, j] if f_hi > 0.0 else share[k, j + 1])
+            g_lo, g_hi = donor_share_fluxes(mass_flux_r, share, k, j)
             post = density[k, j] * post_vol[k, j]
-            pre = post - f_lo + f_hi
+            pre = post - mass_flux_r[k, j] + mass_flux_r[k, j + 1]
             if post > 0.0 and (share[k, j] != 0.0 or g_lo != 0.0 or g_hi != 0.0):
                 share_new[k, j] = (share[k, j] * pre + g_lo - g_hi) / post
 

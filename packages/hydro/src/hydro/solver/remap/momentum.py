@@ -16,6 +16,7 @@ donor node's velocity.
 from numba import njit
 
 from hydro.solver.grid.layout import NG
+from hydro.solver.remap.contact import donor_share_fluxes
 from hydro.solver.remap.remap import van_leer
 
 #: A node whose mass falls below this fraction of its mass before the sweep has been emptied
@@ -75,10 +76,8 @@ def node_masses_r(mass_flux_r, density, post_vol, share, share_new, node_flux, n
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _sigma_flux(mass_flux_r, share, k, n):
-    """G of the two r-faces of cell (k, n) (g): each face's mass flux times its donor's σ."""
-    f_lo, f_hi = mass_flux_r[k, n], mass_flux_r[k, n + 1]
-    g_lo = f_lo * (share[k, n - 1] if f_lo > 0.0 else share[k, n])
-    g_hi = f_hi * (share[k, n] if f_hi > 0.0 else share[k, n + 1])
+    """G of the two r-faces of cell (k, n) (g) together (`contact.donor_share_fluxes`)."""
+    g_lo, g_hi = donor_share_fluxes(mass_flux_r, share, k, n)
     return g_lo + g_hi
 
 
