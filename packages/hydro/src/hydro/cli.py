@@ -60,7 +60,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from hydro.solver import SolverError, UnsupportedSceneError
 
     check_writable(args.output)
-    scene = load_scene(args.scene, _overrides(args.set))
+    overrides = _overrides(args.set)
+    if args.threads is not None:
+        overrides["solver.threads"] = args.threads
+    scene = load_scene(args.scene, overrides)
     try:
         ds = run(scene, progress=args.progress)
     except (SolverError, UnsupportedSceneError) as error:
@@ -110,6 +113,8 @@ def build_parser() -> argparse.ArgumentParser:
     runp.add_argument("-s", "--set", action="append", default=[], metavar="KEY=VALUE")
     runp.add_argument("-o", "--output", required=True, help="netCDF file to write")
     runp.add_argument("--progress", action="store_true", help="progress bar in simulated time")
+    runp.add_argument("--threads", type=int, default=None, metavar="N",
+                      help="threads of the run (sets solver.threads; fields identical for any N)")
     runp.set_defaults(func=_cmd_run)
     return parser
 

@@ -33,11 +33,19 @@ def run(scene: Scene, progress: bool = False) -> xr.Dataset:
     (a `NotImplementedError`) for a scene needing what is not built yet (porosity, strength,
     inflow with several materials), and
     `hydro.solver.SolverError` naming step, time, cell and reason when a run cannot go on.
-    The same scene gives the same bits (single thread, fixed operation order).
+    The same scene gives the same bits, for any `[solver] threads` (fixed operation order;
+    `hydro.solver.threads`).
     A scene's `[[gauges]]` are sampled at t = 0, every `output.gauge_every` steps and at the
     end, into `gauge_<name>_<field>` over the dim `gauge_time`; a scene without gauges runs
     no gauge code.
     """
+    from hydro.solver import threads
+
+    with threads.using(scene.solver.threads):
+        return _run(scene, progress)
+
+
+def _run(scene: Scene, progress: bool) -> xr.Dataset:
     from hydro import __version__
 
     start = _time.perf_counter()
@@ -66,6 +74,7 @@ def run(scene: Scene, progress: bool = False) -> xr.Dataset:
         "smallest_dt": float(sim.stats.dt_min if sim.stats.steps else 0.0),
         "physics": ", ".join(physics_used(scene, sim)),
         "remap_order": int(scene.solver.remap_order),
+        "threads": int(scene.solver.threads),
         "geometry": scene.grid.geometry,
         "totals_measure": "per cm of depth" if scene.grid.geometry == "planar"
         else "over the full 2 pi",

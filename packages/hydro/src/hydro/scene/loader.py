@@ -306,12 +306,15 @@ def _boundaries(raw: dict, grid: Grid, materials: dict[str, mat.Material]) -> Bo
 
 
 def _solver(raw: dict) -> SolverOptions:
-    checks.reject_unknown(raw, ("remap_order",), "solver")
+    checks.reject_unknown(raw, ("remap_order", "threads"), "solver")
     order = raw.get("remap_order", 2)
     if isinstance(order, bool) or not isinstance(order, int) or order not in REMAP_ORDERS:
         raise SceneError("solver.remap_order", order,
                          "must be 1 (donor cell, first order) or 2 (van Leer, second order)")
-    return SolverOptions(remap_order=int(order))
+    threads = raw.get("threads", 1)
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+        raise SceneError("solver.threads", threads, "must be a whole number of threads, ≥ 1")
+    return SolverOptions(remap_order=int(order), threads=int(threads))
 
 
 def _output(raw: dict) -> Output:

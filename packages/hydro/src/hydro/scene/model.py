@@ -139,9 +139,12 @@ class SolverOptions:
     `remap_order`: 2 (default) gives every remap face value the van Leer limited slope
     (`hydro.solver.remap.remap`), 1 drops the slope term, leaving the donor cell's value (first
     order; for the accuracy benchmark's first- against second-order comparison).
+    `threads`: Numba threads of one run (default 1; `hydro.solver.threads`): the fields are
+    bit-identical for any count, so it is a speed choice only.
     """
 
     remap_order: int = 2
+    threads: int = 1
 
     @property
     def slope_factor(self) -> float:

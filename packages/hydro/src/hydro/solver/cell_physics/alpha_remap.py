@@ -20,11 +20,12 @@ merged into another material (`mixed_remap._merge_residues`, ≤ 1e-12 of a cell
 mass but not its α-mass; the clip bounds that round-off-sized error.
 """
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG
 from hydro.solver.remap.mixed_remap import purity_weight
 from hydro.solver.remap.remap import van_leer
+from hydro.solver.threads import row_kernel
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -40,11 +41,11 @@ def _face(f, vol_m, mass_m, f_u, f_d, f_w, a_u, a_d, a_w, r_u, r_d, r_w, pre_d, 
     return mass_m * a_d
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, frac, pre_vol, aflux, nr, nz,
                    slope=1.0):
     """α-mass (g) of material m through the r-faces of the interior rows (module doc)."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
@@ -61,11 +62,11 @@ def alpha_fluxes_r(vol_flux_r, vflux, mflux, alpha, rho, frac, pre_vol, aflux, n
                                     pre_vol[k, j], slope)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, frac, pre_vol, aflux, nr, nz,
                    slope=1.0):
     """As `alpha_fluxes_r` through the z-faces of the interior columns."""
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -82,11 +83,11 @@ def alpha_fluxes_z(vol_flux_z, vflux, mflux, alpha, rho, frac, pre_vol, aflux, n
                                     pre_vol[k, j], slope)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def alpha_mass(frac, rho, alpha, pre_vol, aflux, dk, dj, amass_after, nr, nz):
     """α-mass of one material in each interior cell after the sweep's fluxes (call before
     `mixed_remap.material_update` changes f and ρ). dj = 1 for an r-sweep, dk = 1 for z."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -94,10 +95,10 @@ def alpha_mass(frac, rho, alpha, pre_vol, aflux, dk, dj, amass_after, nr, nz):
             amass_after[k, j] = held + aflux[k, j] - aflux[k + dk, j + dj]
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def alpha_from_mass(amass_after, mass, alpha0, alpha, nr, nz):
     """α = α-mass / mass, clipped to [1, α0]; α0 where the material's mass is zero."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

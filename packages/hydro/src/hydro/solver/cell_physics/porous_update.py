@@ -34,12 +34,13 @@ material is absent, α is set to α0 (with the reference density ρ_p that gives
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.materials import eos as eos_point
 from hydro.materials import porosity as pa
 from hydro.materials.layout import PA_ALPHA0, PA_PE
 from hydro.solver.grid.layout import NG
+from hydro.solver.threads import row_kernel
 
 #: The sound-speed blend from the solid's c̄ to the elastic branch's h c̄ runs from
 #: P = SOLID_FLAT Pe (c̄ below) to P = SOLID_BLEND Pe (h c̄ above) (module doc).
@@ -103,7 +104,7 @@ def _on_flat_part(pp, a_old, p_start):
     return a_old >= pp[PA_ALPHA0] and p_start <= 0.0 and a_old > 1.0
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def porous_state_update(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha, pressure,
                           soundspeed, nr, nz, with_state=True):
     """α (−), P (dyne/cm²), c (cm/s) of one porous material from the new ρ (g/cm³), E (erg/g)
@@ -111,7 +112,7 @@ def porous_state_update(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha
     `alpha` may not alias `alpha_old`. Without `with_state` only α is written (the
     corrector's α^{n+1}, whose P and c the end-of-step EoS evaluates after the remap anyway)."""
     a0 = pp[PA_ALPHA0]
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -134,10 +135,10 @@ def porous_state_update(eos_id, ep, pp, frac, rho, ener, alpha_old, p_old, alpha
                 alpha[k, j] = a0
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def porous_eos(eos_id, ep, pp, frac, rho, ener, alpha, pressure, soundspeed, nr, nz):
     """P = P̄(αρ, E)/α (dyne/cm²) and the porous c (cm/s) at the cells' α, where f > 0."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

@@ -30,11 +30,12 @@ energy exactly. Rates are computed once per predictor/corrector into ``rate`` (N
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.materials.layout import S_RR, S_RZ, S_TT, S_ZZ
 from hydro.solver.grid.layout import AXIS, NG, R_MAX, R_MIN, REFLECT, TINY, Z_MAX, Z_MIN
 from hydro.solver.lagrange.lagrange import node_mass
+from hydro.solver.threads import row_kernel
 
 # ---- rows of the cell `rate` array ------------------------------------------------------------
 D_RR = 0
@@ -53,11 +54,11 @@ def _mean2(a, b, k0, j0, k1, j1):
     return 0.25 * (a[k0, j0] + a[k1, j1] + b[k0, j0] + b[k1, j1])
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def strain_rates(vel_r_a, vel_z_a, vel_r_b, vel_z_b, volume, area_r, dr, dz, rate, nr, nz):
     """D_rr, D_zz, D_θθ, D_rz and the spin ω (1/s) of every interior cell from the node
     velocities ¼(a + a′ + b + b′) (module doc)."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -103,7 +104,7 @@ def return_factor(s_rr, s_zz, s_tt, s_rz, yield_strength):
     return yield_strength / max(seq, yield_strength, TINY)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def update_stress(dt_frac, rate, stress_base, stress_rot, frac0, mat, shear, yield_strength,
                   stress_out, nr, nz):
     """Deviator of every strength material i after `dt_frac` (s): trial stress from the base
@@ -111,7 +112,7 @@ def update_stress(dt_frac, rate, stress_base, stress_rot, frac0, mat, shear, yie
     is absent (f = 0). `stress_out` may be `stress_rot` (each cell reads before it writes)."""
     for i in range(mat.shape[0]):
         m, g, y = mat[i], shear[i], yield_strength[i]
-        for i_k in range(nz):
+        for i_k in prange(nz):
             k = NG + i_k
             for i_j in range(nr):
                 j = NG + i_j
@@ -138,13 +139,13 @@ def stress_power(s, i, rate, k, j):
             + s[i, S_TT, k, j] * rate[D_TT, k, j] + 2.0 * s[i, S_RZ, k, j] * rate[D_RZ, k, j])
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def add_stress_work(dt_frac, rate, stress, frac0, rho0, mat, ener1, nr, nz):
     """E_m += Δt s_m:D / ρ_m (erg/g) for every strength material where it is present: its
     share f_m V Δt s_m:D of the cell's stress work over its mass f_m ρ_m V (ρ_m at t^n)."""
     for i in range(mat.shape[0]):
         m = mat[i]
-        for i_k in range(nz):
+        for i_k in prange(nz):
             k = NG + i_k
             for i_j in range(nr):
                 j = NG + i_j
@@ -152,18 +153,18 @@ def add_stress_work(dt_frac, rate, stress, frac0, rho0, mat, ener1, nr, nz):
                 ener1[m, k, j] += de if frac0[m, k, j] > 0.0 else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def cell_stress(frac0, stress, mat, out, nr, nz):
     """Cell deviator Σ_i f_{mat[i]} s_i (dyne/cm²) in the interior: materials without strength
     and void carry none, so a mixed cell's stress is the volume-fraction-weighted mean."""
     for c in range(N_STRESS):
-        for i_k in range(nz):
+        for i_k in prange(nz):
             k = NG + i_k
             for i_j in range(nr):
                 out[c, NG + i_k, NG + i_j] = 0.0
         for i in range(mat.shape[0]):
             m = mat[i]
-            for i_k in range(nz):
+            for i_k in prange(nz):
                 k = NG + i_k
                 for i_j in range(nr):
                     j = NG + i_j
@@ -224,13 +225,13 @@ def stress_node_forces(s, volume, area_r, dr, dz, k, j, w_ll, w_lr, w_ul, w_ur):
             w_ll * z1 + w_lr * z2 + w_ul * z3 + w_ur * z4)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def stress_forces(dt, density0, volume, share, cell_s, area_r, dr, dz, vel_r1, vel_z1, nr,
                   nz):
     """u¹ −= Δt/m_node Σ_cells ∂(W/Δt)/∂ū (cm/s): the deviatoric stress's node forces, added
     after `lagrange_directional.accelerate_directional` (same node mass, ghost cells included;
     a node with no mass keeps its velocity)."""
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
@@ -242,14 +243,14 @@ def stress_forces(dt, density0, volume, share, cell_s, area_r, dr, dz, vel_r1, v
             vel_z1[k, j] -= step * f_z
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def elastic_soundspeed(frac, rho, mat_c, mat, shear, soundspeed, nr, nz):
     """Raise the cell sound speed to the longitudinal c_L = √(c² + 4G/(3ρ)) (cm/s) of every
     strength material present (the time step and the viscosity then see the elastic
     precursor's speed √((K + 4G/3)/ρ))."""
     for i in range(mat.shape[0]):
         m, g = mat[i], shear[i]
-        for i_k in range(nz):
+        for i_k in prange(nz):
             k = NG + i_k
             for i_j in range(nr):
                 j = NG + i_j

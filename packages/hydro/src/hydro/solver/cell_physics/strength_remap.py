@@ -14,20 +14,21 @@ the cell would hold full of it, the residue that `mixed_remap.material_update` m
 gets zero stress.
 """
 
-from numba import njit
+from numba import prange
 
 from hydro.materials.layout import S_RR, S_RZ, S_TT, S_ZZ
 from hydro.solver.cell_physics.strength_kernels import N_STRESS, return_factor
 from hydro.solver.grid.layout import NG
 from hydro.solver.remap.mixed_remap import FRAC_DROP
+from hydro.solver.threads import row_kernel
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _masses(frac, rho, pre_vol, mf, dk, dj, pre, inv, nr, nz):
     """A material's mass before the sweep (g) and 1/(its mass after it): 0 where what is left is
     a residue, at most `FRAC_DROP` of ρ_m V_pre (module doc; ρ_m is the reference density
     where the material is absent)."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -38,11 +39,11 @@ def _masses(frac, rho, pre_vol, mf, dk, dj, pre, inv, nr, nz):
             inv[k, j] = 1.0 / post if post > floor else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _component(vol_flux, mf, s, pre, inv, dk, dj, out, nr, nz):
     """One component: (m_pre s + mass flux × donor s in − out) / m_post (dyne/cm²); both donor
     choices are loaded and the flux sign selects one (branch-free, so the loop vectorises)."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -52,7 +53,7 @@ def _component(vol_flux, mf, s, pre, inv, dk, dj, out, nr, nz):
             out[k, j] = (pre[k, j] * here + lo - hi) * inv[k, j]
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def remap_stress(vol_flux, frac, rho, pre_vol, mflux, mat, dk, dj, stress, scratch, yield_strength,
                  nr, nz):
     """Every strength material's deviator after one sweep (interior cells; call before
@@ -66,7 +67,7 @@ def remap_stress(vol_flux, frac, rho, pre_vol, mflux, mat, dk, dj, stress, scrat
         _masses(frac[m], rho[m], pre_vol, mflux[m], dk, dj, pre, inv, nr, nz)
         for c in range(N_STRESS):
             _component(vol_flux, mflux[m], s[c], pre, inv, dk, dj, scratch[c], nr, nz)
-        for i_k in range(nz):
+        for i_k in prange(nz):
             k = NG + i_k
             for i_j in range(nr):
                 j = NG + i_j

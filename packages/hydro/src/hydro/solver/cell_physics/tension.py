@@ -31,13 +31,14 @@ material sets a finite `tension_limit`, which sends it to the multi-material pat
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from hydro.materials import Material
 from hydro.materials import eos as eos_point
 from hydro.materials import porosity as pa
 from hydro.materials.parameters import MieGruneisen
 from hydro.solver.grid.layout import NG
+from hydro.solver.threads import row_kernel
 
 #: Default tension limit of a solid: this fraction of its reference bulk modulus ρ0 cs².
 SOLID_TENSION_FRACTION = 0.01
@@ -101,7 +102,7 @@ def cut_density(eos_id, ep, alpha, rho, e, p_min):
     return hi
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def tension_cutoff(eos_id, ep, pp, porous, p_min, frac, frac_void, rho, ener, alpha, pressure,
                    soundspeed, nr, nz):
     """Open the cells where one material's P < P_min into void (module doc); returns how many.
@@ -109,7 +110,7 @@ def tension_cutoff(eos_id, ep, pp, porous, p_min, frac, frac_void, rho, ener, al
     `frac`, `rho`, `ener`, `alpha`, `pressure`, `soundspeed` are the material's arrays (α is
     used only if `porous`), `frac_void` the void fraction; all updated in place."""
     count = 0
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

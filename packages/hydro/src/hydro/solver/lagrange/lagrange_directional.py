@@ -17,10 +17,11 @@ transpose of the work, so the step conserves total energy exactly as before; in 
 geometry the only change is that q_r no longer pushes along z nor q_z along r.
 """
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG
 from hydro.solver.lagrange.lagrange import node_mass
+from hydro.solver.threads import row_kernel
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -28,7 +29,7 @@ def _face_mean(a, b, k0, j0, k1, j1):
     return 0.25 * (a[k0, j0] + a[k1, j1] + b[k0, j0] + b[k1, j1])
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def pdv_directional(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, density0, energy0, pressure,
                     visc_r, visc_z, volume, area_r, area_z, dr, density1, energy1, nr, nz):
     """ρ1 (g/cm³), E1 (erg/g) after the volume change swept by face velocities ¼(a + a′ + b + b′).
@@ -39,7 +40,7 @@ def pdv_directional(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, density0, energ
     E1 = E0 − (P ΔV + q_r ΔV_r' + q_z ΔV_z)/m, ΔV_r' = Δt A_c (ū_right − ū_left) the r-strain
     without its hoop part (A_c = V/Δr, cm²), ΔV_z the z-faces' volume change (cm³).
     """
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -82,7 +83,7 @@ def node_forces(pressure, visc_r, visc_z, volume, area_r, area_z, dr, share, k, 
     return force_r, force_z
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def accelerate_directional(dt, density0, volume, share, pressure, visc_r, visc_z, area_r, area_z,
                            dr, vel_r0, vel_z0, vel_r1, vel_z1, nr, nz):
     """u^{n+1} (cm/s) at interior and boundary nodes from the gradient of P^{n+½} and of q_r, q_z.
@@ -91,7 +92,7 @@ def accelerate_directional(dt, density0, volume, share, pressure, visc_r, visc_z
     shifted by their z-share offsets `share` (`lagrange.node_mass`; zeros off the
     multi-material path).
     """
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j

@@ -35,10 +35,11 @@ zero energy, so their EoS evaluations stay finite.
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG, TINY
 from hydro.solver.remap.interface import ALL_VOID
+from hydro.solver.threads import row_kernel
 
 #: Largest relative volume change of one material that the relaxation term may cause per call.
 RELAX_STRAIN = 0.1
@@ -123,7 +124,7 @@ def _r_face_velocity(vel_r_a, vel_r_b, sigma, k, j):
                   + (0.5 - sigma) * (vel_r_a[k + 1, j] + vel_r_b[k + 1, j]))
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, share,
              change, work_change, strain_r, strain_z, nr, nz):
     """Volume change ΔV (cm³) of every interior cell, as the remap's face fluxes sweep it (the
@@ -132,7 +133,7 @@ def _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z
     part (A_c = V/Δr), with the r-faces moving as the node rows the cell's material touches
     (`_r_face_velocity`, z-share offsets `share`), the transpose of the node forces, so that
     total energy is conserved; ΔV_w = ΔV where σ = 0. The z-faces' change is the same in both."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -157,13 +158,13 @@ def _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z
                                           - area_r[k, j] * u_left) + dz_change
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _pure_pass(m, f0, r0, e0, p, visc_r, visc_z, volume, change, work_change, strain_r, strain_z,
                owner, ref, f1, r1, e1, nr, nz):
     """Material m in the cells one material fills: the filler takes the whole ΔV (as
     `lagrange_directional.pdv_directional`), traces of others keep their volume; mixed cells
     are left alone."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -234,7 +235,7 @@ def _empty_cell(frac0, frac1, rho1, ener1, ref_density, n, k, j, v0, change):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, mat_p, mat_c,
               pressure, visc_r, visc_z, volume, area_r, area_z, dr, share, ref_density, owner,
               change, work_change, strain_r, strain_z, frac1, rho1, ener1, n, nr, nz):
@@ -251,13 +252,13 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
     """
     _changes(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, volume, area_r, area_z, dr, share,
              change, work_change, strain_r, strain_z, nr, nz)
-    dv = np.empty(n)
     for m in range(n):
         _pure_pass(m, frac0[m], rho0[m], ener0[m], mat_p[m], visc_r, visc_z, volume, change,
                    work_change, strain_r, strain_z, owner, ref_density[m], frac1[m], rho1[m],
                    ener1[m], nr, nz)
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
+        dv = np.empty(n)  # scratch of this row's thread
         for i_j in range(nr):
             j = NG + i_j
             v0 = volume[k, j]
@@ -274,10 +275,10 @@ def pdv_mixed(vel_r_a, vel_z_a, vel_r_b, vel_z_b, dt_frac, frac0, rho0, ener0, m
                             change[k, j], ref_density, frac1, rho1, ener1, n, k, j, dv)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _add_material(f, r, e, p, c, density, internal, pressure, soundspeed, nr, nz):
     """Add one material's share to the cell sums (branch-free: absent cells add zero)."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -290,14 +291,14 @@ def _add_material(f, r, e, p, c, density, internal, pressure, soundspeed, nr, nz
             soundspeed[k, j] = max(soundspeed[k, j], c[k, j] if present else 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def mix_cells(frac, rho, ener, mat_p, mat_c, n, density, energy, pressure, soundspeed, nr, nz):
     """Cell ρ = Σ f ρ_m, E = Σ f ρ_m E_m / ρ, P = Σ f P_m, c = max c_m over present materials.
 
     A cell that is all void has ρ = E = P = c = 0. (Absent materials hold finite reference
     values, so their zero-weighted terms vanish.)
     """
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -308,7 +309,7 @@ def mix_cells(frac, rho, ener, mat_p, mat_c, n, density, energy, pressure, sound
     for m in range(n):
         _add_material(frac[m], rho[m], ener[m], mat_p[m], mat_c[m], density, energy, pressure,
                       soundspeed, nr, nz)
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

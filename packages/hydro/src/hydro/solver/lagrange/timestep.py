@@ -15,9 +15,10 @@ vectorises; a running minimum with the cell index does not.
 import math
 from typing import Final
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG, TINY
+from hydro.solver.threads import row_kernel
 
 #: Largest ratio of one step to the previous one (lets the first steps settle).
 DT_RISE: Final = 1.5
@@ -35,14 +36,14 @@ def _cell_time(density, soundspeed, visc, vel_r, vel_z, dr, dz, k, j):
     return min(dr / max(c, ur, TINY), dz / max(c, uz, TINY))
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def cell_times(density, soundspeed, visc, vel_r, vel_z, dr, dz, nr, nz, out):
     """out[k, j] = min(Δr/max(c_q, |u_r|), Δz/max(c_q, |u_z|)) (s) of interior cell (k, j).
 
     c_q² = c² + 2q/ρ (q = 0 in void, where ρ = 0); |u| the largest over the cell's four corner
     nodes. The time step is the CFL number times the minimum; a NaN state gives NaN there.
     """
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             out[i_k, i_j] = _cell_time(density, soundspeed, visc, vel_r, vel_z, dr, dz, k,

@@ -23,9 +23,10 @@ and q_z apart, for the uniaxial stresses of `lagrange_directional`.
 
 from typing import Final
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG
+from hydro.solver.threads import row_kernel
 
 # ---- artificial viscosity (per direction d, only in compression Δu_d < 0) --------------------
 #   q_d = (1 − ψ_d) ρ (Q_QUADRATIC Δu_d² + Q_LINEAR c |Δu_d|)
@@ -66,10 +67,10 @@ def _limited_q(du, du_minus, du_plus, rho, c, c_quad, c_lin):
     return (1.0 - psi) * rho * (c_quad * du * du - c_lin * c * du)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def viscosity(vel_r, vel_z, density, soundspeed, visc, c_quad, c_lin, nr, nz):
     """Viscous pressure q (dyne/cm²) of every interior cell from the step's start velocities."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -81,11 +82,11 @@ def viscosity(vel_r, vel_z, density, soundspeed, visc, c_quad, c_lin, nr, nz):
             visc[k, j] = qr + qz
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def directional_viscosity(vel_r, vel_z, density, soundspeed, visc, visc_r, visc_z, c_quad, c_lin,
                           nr, nz):
     """q_r, q_z and their sum q (dyne/cm²) of every interior cell from the start velocities."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

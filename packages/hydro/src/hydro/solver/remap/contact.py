@@ -30,10 +30,11 @@ first and last rows keep σ = 0 (their mirror ghosts then need no sign flip). Ev
 continuous in the fractions, lines and velocities, so σ* is too.
 """
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG
 from hydro.solver.remap.interface import FRAC_EPS, GRAD_FULL, phase_line, slab_fraction
+from hydro.solver.threads import row_kernel
 
 #: Height (fraction of the cell) of the bottom and top bands whose material content decides
 #: whether the cell's material touches its lower and upper nodes: contact then starts at most
@@ -87,13 +88,13 @@ def _closing_weight(vel_z, k, j):
     return min(max(-jump / U_CLOSE, 0.0), 1.0)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def contact_shares(frac, vel_z, n, target, nr, nz):
     """target[k, j] = σ* (module doc) of every interior cell but the first and last rows from
     the volume fractions `frac` (n materials and the void) at the end of a z-sweep and the
     node velocities `vel_z` (cm/s); 0 where no gap closes."""
     target[:] = 0.0
-    for i_k in range(1, nz - 1):
+    for i_k in prange(1, nz - 1):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -109,13 +110,13 @@ def contact_shares(frac, vel_z, n, target, nr, nz):
                 * _closing_weight(vel_z, k, j)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def carry_shares_r(mass_flux_r, density, post_vol, share, share_new, nr, nz):
     """share_new = σ of every interior cell after an r-sweep: σ m carried with the mass,
     (σ m_pre + G_low − G_high) / m_post with G = σ_donor F through each r-face (g); 0 in
     cells left empty."""
     share_new[:] = 0.0
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -126,7 +127,7 @@ def carry_shares_r(mass_flux_r, density, post_vol, share, share_new, nr, nz):
                 share_new[k, j] = (share[k, j] * pre + g_lo - g_hi) / post
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def detach_z(share, pressure, visc_r, visc_z_raw, visc, visc_z, nr, nz):
     """The z-stress of every interior cell as its detached node row sees it (dyne/cm²).
 
@@ -138,7 +139,7 @@ def detach_z(share, pressure, visc_r, visc_z_raw, visc, visc_z, nr, nz):
     transpose) carry one more a. Written into the uniaxial q_z that the Lagrangian kernels
     add to P on z-faces, q_z' = a³ q_z − (1 − a) P, so that P + q_z' = a (P + a² q_z), while
     the r-faces keep P; q = q_r + a² q_z for the time step. σ = 0 leaves q_z as it is."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -152,12 +153,12 @@ def detach_z(share, pressure, visc_r, visc_z_raw, visc, visc_z, nr, nz):
                 visc_z[k, j] = visc_z_raw[k, j]
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def scale_attached(a, share, nr, nz):
     """a[c, k, j] *= 1 − 2|σ| in every interior cell with σ ≠ 0: the strength's strain rates
     and cell deviator, so the stress neither grows from a gap's closing nor pushes the node row
     its material does not touch (the transpose pair of `detach_z`'s z-stress)."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

@@ -25,7 +25,9 @@ slab area is computed in factored form.
 
 import math
 
-from numba import njit
+from numba import njit, prange
+
+from hydro.solver.threads import row_kernel
 
 #: A normal component below this (of |a| + |b| = 1) is set to zero: the interface is then
 #: exactly aligned with the grid and the slab areas use the exact linear branch. Above it the
@@ -142,7 +144,7 @@ def phase_line(f, k, j, full):
     return a, b, d
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
     """Interface line (a, b, d) of every phase in the mixed cells (`owner` = `MIXED`, from
     `classify`) of all but the outermost ghost layer; other cells are left alone (their lines
@@ -156,7 +158,7 @@ def reconstruct(frac, nphase, owner, line_a, line_b, line_d):
     """
     ncz, ncr = frac.shape[1], frac.shape[2]
     void = nphase - 1
-    for k in range(1, ncz - 1):
+    for k in prange(1, ncz - 1):
         for j in range(1, ncr - 1):
             if owner[k, j] != MIXED:
                 continue
@@ -187,13 +189,13 @@ def slab_fraction(f, a, b, d, x0, x1, y0, y1):
     return weight * share + (1.0 - weight) * f
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def classify(frac, n, owner):
     """owner[k, j] = m where material m fills the cell (f_m ≥ 1 − FRAC_EPS), `ALL_VOID`
     where the void does, `MIXED` elsewhere; every cell, ghosts included. Pure cells take the
     single-material fast paths of the mixed kernels."""
     lim = 1.0 - FRAC_EPS
-    for k in range(owner.shape[0]):
+    for k in prange(owner.shape[0]):
         for j in range(owner.shape[1]):
             code = MIXED
             if frac[n, k, j] >= lim:

@@ -25,11 +25,12 @@ residue is dropped: at most 1e-12 of that cell's mass, in practice ~1e-17.
 """
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG, TINY
 from hydro.solver.remap.interface import MIXED, slab_fraction
 from hydro.solver.remap.remap import _face_fluxes
+from hydro.solver.threads import row_kernel
 
 #: A material volume below this fraction of its cell is a residue (of emptying it, or a trace a
 #: pure neighbour's flux cannot carry away): it is merged into the cell's largest material.
@@ -112,11 +113,11 @@ def _pure_flux(f, m, o_d, f_u, f_d, f_w, r_u, r_d, r_w, e_u, e_d, e_w, vol_d, sl
     return f, mass, energy
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _pure_pass_r(vol_flux_r, fm, r, e, pre_vol, owner, m, vf, mf, ef, nr, slope):
     """Material m's fluxes through every r-face from pure donors (both donor choices are
     evaluated with fixed offsets and the flux sign picks one)."""
-    for k in range(1, owner.shape[0] - 1):
+    for k in prange(1, owner.shape[0] - 1):
         for i_j in range(nr + 1):
             j = NG + i_j
             f = vol_flux_r[k, j]
@@ -132,10 +133,10 @@ def _pure_pass_r(vol_flux_r, fm, r, e, pre_vol, owner, m, vf, mf, ef, nr, slope)
             ef[k, j] = ep if pos else en
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _pure_pass_z(vol_flux_z, fm, r, e, pre_vol, owner, m, vf, mf, ef, nz, slope):
     """As `_pure_pass_r` for the z-faces."""
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for j in range(1, owner.shape[1] - 1):
             f = vol_flux_z[k, j]
@@ -160,7 +161,7 @@ def _sum_materials(mflux, eflux, n, k, j):
     return mass, energy
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n, vflux,
                       mflux, eflux, mass_flux_r, energy_flux_r, nr, slope=1.0):
     """Material fluxes through the interior and boundary r-faces of every row but the outermost
@@ -169,8 +170,8 @@ def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n
     for m in range(n):
         _pure_pass_r(vol_flux_r, frac[m], rho[m], ener[m], pre_vol, owner, m, vflux[m],
                      mflux[m], eflux[m], nr, slope)
-    phi = np.empty(n + 1)
-    for k in range(1, frac.shape[1] - 1):
+    for k in prange(1, frac.shape[1] - 1):
+        phi = np.empty(n + 1)  # scratch of this row's thread
         for i_j in range(nr + 1):
             j = NG + i_j
             f = vol_flux_r[k, j]
@@ -187,7 +188,7 @@ def material_fluxes_r(vol_flux_r, frac, rho, ener, pre_vol, la, lb, ld, owner, n
             mass_flux_r[k, j], energy_flux_r[k, j] = _sum_materials(mflux, eflux, n, k, j)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def material_fluxes_z(vol_flux_z, frac, rho, ener, pre_vol, la, lb, ld, owner, n, vflux,
                       mflux, eflux, mass_flux_z, energy_flux_z, nz, slope=1.0):
     """Material fluxes through the interior and boundary z-faces of every column but the
@@ -195,9 +196,9 @@ def material_fluxes_z(vol_flux_z, frac, rho, ener, pre_vol, la, lb, ld, owner, n
     for m in range(n):
         _pure_pass_z(vol_flux_z, frac[m], rho[m], ener[m], pre_vol, owner, m, vflux[m],
                      mflux[m], eflux[m], nz, slope)
-    phi = np.empty(n + 1)
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
+        phi = np.empty(n + 1)  # scratch of this row's thread
         for j in range(1, frac.shape[2] - 1):
             f = vol_flux_z[k, j]
             if f > 0.0 and owner[k - 1, j] == MIXED:
@@ -234,7 +235,7 @@ def _merge_residues(vol, mass, emass, post, n):
         vol[m], mass[m], emass[m] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _conserved(f, r, e, pre_vol, vf, mf, ef, dk, dj, wv, wm, we, nr, nz):
     """One material's volume (cm³), mass (g) and internal energy (erg) in each interior cell
     after the sweep's fluxes.
@@ -243,7 +244,7 @@ def _conserved(f, r, e, pre_vol, vf, mf, ef, dk, dj, wv, wm, we, nr, nz):
     plus the outgoing fluxes' departure from the cell's own ρ and E (zero for donor-cell faces),
     not as m − m_out, which loses all its digits when a material nearly empties its cell.
     Algebraically the same sums."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -276,14 +277,14 @@ def _simple(wv, wm, n, k, j, floor):
     return True
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _residues(wv, wm, we, post_vol, n, nr, nz):
     """Merge or drop the emptied-material residues (module doc) in the cells that have any."""
-    vol = np.empty(n)
-    mass = np.empty(n)
-    emass = np.empty(n)
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
+        vol = np.empty(n)  # scratch of this row's thread
+        mass = np.empty(n)
+        emass = np.empty(n)
         for i_j in range(nr):
             j = NG + i_j
             post = post_vol[k, j]
@@ -296,10 +297,10 @@ def _residues(wv, wm, we, post_vol, n, nr, nz):
                 wv[m, k, j], wm[m, k, j], we[m, k, j] = vol[m], mass[m], emass[m]
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def _material_state(wv, wm, we, post_vol, ref, f, r, e, nr, nz):
     """One material's f, ρ_m, E_m from its volume, mass and energy in each interior cell."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -310,7 +311,7 @@ def _material_state(wv, wm, we, post_vol, ref, f, r, e, nr, nz):
             e[k, j] = we[k, j] / ms if present else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def material_update(frac, rho, ener, pre_vol, post_vol, vflux, mflux, eflux, dk, dj, n,
                     ref_density, wv, wm, we, density, energy, nr, nz):
     """f, ρ_m, E_m and the cell ρ, E of the interior cells after a sweep's material fluxes.
@@ -327,7 +328,7 @@ def material_update(frac, rho, ener, pre_vol, post_vol, vflux, mflux, eflux, dk,
     for m in range(n):
         _material_state(wv[m], wm[m], we[m], post_vol, ref_density[m], frac[m], rho[m],
                         ener[m], nr, nz)
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -342,14 +343,14 @@ def material_update(frac, rho, ener, pre_vol, post_vol, vflux, mflux, eflux, dk,
             energy[k, j] = esum / max(msum, TINY)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def deposit_kinetic_energy_mixed(ke_lost, density, post_vol, frac, ener, n, node_heat, energy,
                                  nr, nz):
     """DeBar's correction with void: each node's lost kinetic energy (erg) heats its cells in
     proportion to their mass (void cells get none), the same specific amount for every
     material of a cell (erg/g added to E_m and to the cell E). `node_heat` (nodes) is a scratch
     array: the lost energy per gram of the mass around each node."""
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for i_j in range(nr + 1):
             j = NG + i_j
@@ -357,7 +358,7 @@ def deposit_kinetic_energy_mixed(ke_lost, density, post_vol, frac, ener, n, node
                       + density[k - 1, j] * post_vol[k - 1, j]
                       + density[k, j - 1] * post_vol[k, j - 1] + density[k, j] * post_vol[k, j])
             node_heat[k, j] = ke_lost[k, j] / around if around > 0.0 else 0.0
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

@@ -13,11 +13,12 @@ in the interior. `slope` (0 for `[solver] remap_order = 1`, `remap` module doc) 
 donor node's velocity.
 """
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG
 from hydro.solver.remap.contact import donor_share_fluxes
 from hydro.solver.remap.remap import van_leer
+from hydro.solver.threads import row_kernel
 
 #: A node whose mass falls below this fraction of its mass before the sweep has been emptied
 #: (material left it for void): its remapped velocity would be round-off over round-off.
@@ -44,7 +45,7 @@ def _node_mass_post(density, post_vol, share, n, j):
                              - _offset_mass(share, density, post_vol, n - 1, j))
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def node_masses_r(mass_flux_r, density, post_vol, share, share_new, node_flux, node_mass_pre,
                   node_mass_post, nr, nz):
     """Dual-face mass fluxes (g) and node masses before and after an r-sweep.
@@ -55,7 +56,7 @@ def node_masses_r(mass_flux_r, density, post_vol, share, share_new, node_flux, n
     the dual faces with it. `share` is updated to `share_new`.
     """
     ncr = density.shape[1]
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for n in range(node_flux.shape[1] - 1):
             flux = 0.25 * (mass_flux_r[k - 1, n] + mass_flux_r[k, n]
@@ -65,7 +66,7 @@ def node_masses_r(mass_flux_r, density, post_vol, share, share_new, node_flux, n
                                - _sigma_flux(mass_flux_r, share, k - 1, n))
             node_flux[k, n] = flux
     share[:] = share_new
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for i_n in range(node_flux.shape[1] - 2):
             n = 1 + i_n
@@ -81,7 +82,7 @@ def _sigma_flux(mass_flux_r, share, k, n):
     return g_lo + g_hi
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def node_masses_z(mass_flux_z, density, post_vol, share, share_new, node_flux, node_mass_pre,
                   node_mass_post, nr, nz):
     """Dual-face mass fluxes (g) and node masses before and after a z-sweep.
@@ -90,7 +91,7 @@ def node_masses_z(mass_flux_z, density, post_vol, share, share_new, node_flux, n
     `contact.contact_shares`); the mass that changes node row, Δ(σ m), crosses the cell
     centre's dual face with the rest. `share` is updated to σ*.
     """
-    for n in range(node_flux.shape[0] - 1):
+    for n in prange(node_flux.shape[0] - 1):
         for i_j in range(nr + 1):
             j = NG + i_j
             flux = 0.25 * (mass_flux_z[n, j - 1] + mass_flux_z[n, j]
@@ -101,7 +102,7 @@ def node_masses_z(mass_flux_z, density, post_vol, share, share_new, node_flux, n
                                             n, j))
             node_flux[n, j] = flux
     share[:] = share_new
-    for i_n in range(node_flux.shape[0] - 2):
+    for i_n in prange(node_flux.shape[0] - 2):
         n = 1 + i_n
         for i_j in range(nr + 1):
             j = NG + i_j
@@ -138,7 +139,7 @@ def _upwind_velocity(f, v_m1, v_0, v_p1, v_p2, mass_0, mass_p1, slope):
     return neg if f < 0.0 else pos
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def advect_velocity_r(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, ke_flux, ke_lost,
                       nr, nz, slope=1.0):
     """One velocity component (cm/s) of the interior and boundary nodes after an r-sweep.
@@ -146,7 +147,7 @@ def advect_velocity_r(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
     Adds to `ke_lost` (erg) the kinetic energy of this component that the remap destroys at
     each node: what the node held and received minus what its remapped velocity carries.
     """
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for i_n in range(nr + 2):
             n = NG - 1 + i_n
@@ -167,11 +168,11 @@ def advect_velocity_r(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
                               - ke_flux[k, n] - 0.5 * post * new * new)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def advect_velocity_z(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, ke_flux, ke_lost,
                       nr, nz, slope=1.0):
     """One velocity component (cm/s) of the nodes after a z-sweep; `ke_lost` as for r."""
-    for i_n in range(nz + 2):
+    for i_n in prange(nz + 2):
         n = NG - 1 + i_n
         for i_j in range(nr + 1):
             j = NG + i_j
@@ -180,7 +181,7 @@ def advect_velocity_z(vel, node_flux, node_mass_pre, node_mass_post, mom_flux, k
                                       node_mass_pre[n, j], node_mass_pre[n + 1, j], slope)
             mom_flux[n, j] = f * v_face
             ke_flux[n, j] = 0.5 * mom_flux[n, j] * v_face
-    for i_n in range(nz + 1):
+    for i_n in prange(nz + 1):
         n = NG + i_n
         for i_j in range(nr + 1):
             j = NG + i_j
