@@ -12,17 +12,18 @@ import math
 import types
 
 import numpy as np
-from numba import njit
+from numba import prange
 
 from hydro.materials import eos
 from hydro.solver.grid.layout import NG
+from hydro.solver.threads import row_kernel
 
 
 def _eos_loop(params, frac, density, energy, pressure, soundspeed, nr, nz):
     """P, c in the interior cells where `frac` > 0, or in every one with `frac` None (compiled
     apart: that loop has no test at all). `pressure_sound_speed_squared` is the model's, bound
     by `_instantiate`."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -42,7 +43,7 @@ def _instantiate(model_id: int, model) -> object:
     loop = types.FunctionType(_eos_loop.__code__, env, name)
     loop.__qualname__ = name
     loop.__doc__ = _eos_loop.__doc__
-    return njit(cache=True, error_model="numpy")(loop)
+    return row_kernel(loop)
 
 
 _LOOPS = {model_id: _instantiate(model_id, model) for model_id, model in eos.MODELS.items()}

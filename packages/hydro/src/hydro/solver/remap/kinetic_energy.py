@@ -17,9 +17,10 @@ underflowing foot of a shock in a solid at rest, where share / heat would overfl
 from typing import Final
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG, TINY
+from hydro.solver.threads import row_kernel
 
 #: Return the kinetic energy the momentum remap destroys to the cells as heat (DeBar 1974).
 KINETIC_ENERGY_FIX: Final = True
@@ -30,7 +31,7 @@ def _heat(density, post_vol, energy, k, j):
     return max(density[k, j] * post_vol[k, j] * energy[k, j], 0.0)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def deposit_kinetic_energy_nonnegative(ke_lost, density, post_vol, energy, nr, nz):
     """Add each node's lost kinetic energy (erg) to its cells' specific energy (erg/g).
 
@@ -41,7 +42,7 @@ def deposit_kinetic_energy_nonnegative(ke_lost, density, post_vol, energy, nr, n
     """
     # per node: its interior cells' share of it (a quarter each) over their heat m E, or 0
     share_per_heat = np.empty(ke_lost.shape)
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         below, above = (1.0 if i_k > 0 else 0.0), (1.0 if i_k < nz else 0.0)
         for i_j in range(nr + 1):
@@ -55,7 +56,7 @@ def deposit_kinetic_energy_nonnegative(ke_lost, density, post_vol, energy, nr, n
             # a heat below TINY (denormal: the decayed numerical foot of a shock in a cold
             # solid at rest) would make share / heat overflow to inf and inf × 0 NaN
             share_per_heat[k, j] = share / around if around > TINY else 0.0
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j

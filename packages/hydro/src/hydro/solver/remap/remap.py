@@ -20,9 +20,10 @@ public kernels default to `slope = 1.0`. `0.5 * slope` is loop-invariant, so ord
 it did before the switch.
 """
 
-from numba import njit
+from numba import njit, prange
 
 from hydro.solver.grid.layout import NG
+from hydro.solver.threads import row_kernel
 
 
 @njit(cache=True, error_model="numpy")
@@ -34,23 +35,23 @@ def van_leer(d_up, d_down):
     return 2.0 * prod / (d_up + d_down)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def volume_fluxes(dt, area_r, area_z, vel_r0, vel_z0, vel_r1, vel_z1, vol_flux_r, vol_flux_z):
     """Volume (cm³) swept through every face by the step's mean velocity ½(u^n + u^{n+1})."""
-    for k in range(vol_flux_r.shape[0]):
+    for k in prange(vol_flux_r.shape[0]):
         for j in range(vol_flux_r.shape[1]):
             vol_flux_r[k, j] = 0.25 * dt * area_r[k, j] * (
                 vel_r0[k, j] + vel_r0[k + 1, j] + vel_r1[k, j] + vel_r1[k + 1, j])
-    for k in range(vol_flux_z.shape[0]):
+    for k in prange(vol_flux_z.shape[0]):
         for j in range(vol_flux_z.shape[1]):
             vol_flux_z[k, j] = 0.25 * dt * area_z[k, j] * (
                 vel_z0[k, j] + vel_z0[k, j + 1] + vel_z1[k, j] + vel_z1[k, j + 1])
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def sweep_volumes(volume, vol_flux_r, vol_flux_z, along_r, first, pre_vol, post_vol):
     """Cell volumes (cm³) before and after a sweep along r (`along_r`) or z, first or second."""
-    for k in range(volume.shape[0]):
+    for k in prange(volume.shape[0]):
         for j in range(volume.shape[1]):
             dv_r = vol_flux_r[k, j + 1] - vol_flux_r[k, j]
             dv_z = vol_flux_z[k + 1, j] - vol_flux_z[k, j]
@@ -88,11 +89,11 @@ def _upwind_fluxes(f, rho_m2, rho_m1, rho_0, rho_p1, e_m2, e_m1, e_0, e_p1, vol_
     return (m_pos if positive else m_neg), (e_pos if positive else e_neg)
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def cell_fluxes_r(vol_flux_r, density, energy, pre_vol, mass_flux_r, energy_flux_r, nr,
                   slope=1.0):
     """Mass and energy through the interior and boundary r-faces, every row (ghost rows too)."""
-    for k in range(density.shape[0]):
+    for k in prange(density.shape[0]):
         for i_j in range(nr + 1):
             j = NG + i_j
             m, e = _upwind_fluxes(vol_flux_r[k, j], density[k, j - 2], density[k, j - 1],
@@ -103,11 +104,11 @@ def cell_fluxes_r(vol_flux_r, density, energy, pre_vol, mass_flux_r, energy_flux
             energy_flux_r[k, j] = e
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def cell_fluxes_z(vol_flux_z, density, energy, pre_vol, mass_flux_z, energy_flux_z, nz,
                   slope=1.0):
     """Mass and energy through the interior and boundary z-faces, every column."""
-    for i_k in range(nz + 1):
+    for i_k in prange(nz + 1):
         k = NG + i_k
         for j in range(density.shape[1]):
             m, e = _upwind_fluxes(vol_flux_z[k, j], density[k - 2, j], density[k - 1, j],
@@ -125,10 +126,10 @@ def _update(rho, e, pre, post, m_in, m_out, e_in, e_out):
     return post_mass / post, (e * pre_mass + e_in - e_out) / post_mass
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def cell_update_r(density, energy, pre_vol, post_vol, mass_flux_r, energy_flux_r, nr, nz):
     """ρ and E of the interior cells after the r-sweep's fluxes."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
@@ -138,10 +139,10 @@ def cell_update_r(density, energy, pre_vol, post_vol, mass_flux_r, energy_flux_r
                 energy_flux_r[k, j], energy_flux_r[k, j + 1])
 
 
-@njit(cache=True, error_model="numpy")
+@row_kernel
 def cell_update_z(density, energy, pre_vol, post_vol, mass_flux_z, energy_flux_z, nr, nz):
     """ρ and E of the interior cells after the z-sweep's fluxes."""
-    for i_k in range(nz):
+    for i_k in prange(nz):
         k = NG + i_k
         for i_j in range(nr):
             j = NG + i_j
