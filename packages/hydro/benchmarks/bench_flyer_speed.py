@@ -1,6 +1,9 @@
 """Speed of the paper's flyer plate at its resolution.
 
-Run as `python packages/hydro/benchmarks/bench_flyer_speed.py`; prints one markdown section.
+Run as `python packages/hydro/benchmarks/bench_flyer_speed.py [--baseline SRC]`; prints one
+markdown section. `--baseline SRC` (the `packages/hydro/src` folder of another checkout, e.g. a
+worktree of the commit a speed change started from) times that code's run too, in the same
+sitting, and gives the ratio of the walls.
 
 In a child interpreter (one Numba thread): import hydro, run the scene once on 8 × 61 so every
 kernel is compiled or loaded from the cache, read the peak resident set size, then run the
@@ -15,7 +18,9 @@ dispatch". The profiled run is slower than the timed one by the wrappers' overhe
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
 import subprocess
 import sys
 
@@ -42,6 +47,7 @@ del ds
 
 # ---- profile: wrap every compiled kernel the solver modules hold -------------------------
 from numba.core.registry import CPUDispatcher
+from hydro.solver.threads import RowKernel
 totals, counts = {}, {}
 
 def timed(name, kernel):
@@ -58,7 +64,7 @@ for modname, module in list(sys.modules.items()):
     if not modname.startswith("hydro.solver") or module is None:
         continue
     for attr, value in list(vars(module).items()):
-        if isinstance(value, CPUDispatcher):
+        if isinstance(value, (CPUDispatcher, RowKernel)):
             name = value.py_func.__name__
             if id(value) not in wrapped:
                 wrapped[id(value)] = timed(name, value)
@@ -89,15 +95,21 @@ MEMORY_MB = 300.0
 TOP = 15  # kernels listed
 
 
-def measure() -> dict:
-    """Run the child and return its JSON result."""
+def measure(src: str | None = None) -> dict:
+    """Run the child (on the code under `src` if given) and return its JSON result."""
+    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    if src is not None:
+        env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
     proc = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True,
-                          check=True, env={**__import__("os").environ,
-                                           "NUMBA_NUM_THREADS": "1"})
+                          check=True, env=env)
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--baseline", default=None, metavar="SRC")
+    args = parser.parse_args()
+    base = measure(args.baseline) if args.baseline else None
     m = measure()
     rate = m["cells"] * m["steps"] / m["wall"]
     verdict = "met" if m["wall"] <= BAR_S else "not met"
@@ -117,6 +129,11 @@ def main() -> None:
     mem = "met" if m["delta_mb"] < MEMORY_MB else "not met"
     print(f"| peak memory above imports | {m['delta_mb']:.0f} MB "
           f"(interpreter {m['base_mb']:.0f} MB) | < {MEMORY_MB:g} MB: {mem} |")
+    if base is not None:
+        print(f"| baseline `{args.baseline}`: wall, steps, ms per step | {base['wall']:.1f} s, "
+              f"{base['steps']}, {base['wall'] / base['steps'] * 1e3:.1f} | |")
+        print(f"| this checkout / baseline, wall | {m['wall'] / base['wall']:.2f} | "
+              "≤ 0.45 (the speed issue) |")
     total = m["step_total"]
     kernels = sorted(m["kernels"].items(), key=lambda kv: -kv[1])
     print(f"\nProfile ({m['profile_steps']} steps, {m['profiled']:.1f} s with the wrappers; "

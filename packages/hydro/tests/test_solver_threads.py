@@ -6,6 +6,8 @@
   tube. Run in a child interpreter with a pool of two threads (`NUMBA_NUM_THREADS=2`), so the
   check is the same on a one-core machine (threads then share the core, which changes
   nothing but the time);
+* a one-thread run starts no thread pool: a process that has run the flyer plate can fork a
+  worker that runs it again (Numba's GNU OpenMP pool would abort that child);
 * the scene key and the CLI flag: a bad count is a `SceneError` naming `solver.threads`, more
   threads than Numba's pool an error naming the limit, and the run records its count.
 """
@@ -70,6 +72,37 @@ def test_two_threads_give_the_same_bits(two_thread_report: dict, case: str) -> N
     assert r["steps"][0] == r["steps"][1] > 10
     assert r["fields"] >= 6
     assert r["differ"] == []
+
+
+FORK_CHILD = r"""
+import multiprocessing
+from concurrent.futures import ProcessPoolExecutor
+from hydro import load_scene, run
+from hydro.scenes.flyer_plate import overrides
+
+def steps(_):
+    scene = load_scene("flyer_plate", {**overrides("high"), "grid.nr": 8, "grid.nz": 61,
+                                       "time.end": 1.0e-6, "time.outputs": [1.0e-6]})
+    return int(run(scene).attrs["steps"])
+
+if __name__ == "__main__":
+    parent = steps(0)
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork")) as pool:
+        child = list(pool.map(steps, [0]))[0]
+    print(parent, child)
+"""
+
+
+@pytest.mark.skipif(numba.config.DISABLE_JIT, reason="full runs: too slow without JIT")
+def test_one_thread_runs_leave_forking_safe(tmp_path) -> None:
+    script = tmp_path / "fork_child.py"
+    script.write_text(FORK_CHILD)
+    env = {**os.environ, "NUMBA_NUM_THREADS": "2"}
+    proc = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                          env=env, timeout=1800)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    parent, child = map(int, proc.stdout.split()[-2:])
+    assert parent == child > 0
 
 
 @pytest.mark.parametrize("bad", [0, -1, True, 1.5, "2"])

@@ -31,7 +31,12 @@ def _multi_kernels() -> list:
 
 
 def _cached(kernel) -> bool:
-    """True if Numba's cache holds a compiled version of `kernel` for its current source."""
+    """True if Numba's cache holds a compiled version of `kernel` for its current source (a
+    row kernel: its serial variant, the one a default run compiles)."""
+    from hydro.solver.threads import RowKernel
+
+    if isinstance(kernel, RowKernel):
+        kernel = kernel.serial
     try:
         return bool(kernel._cache._cache_file._load_index())
     except (AttributeError, OSError):  # no cache (NUMBA_DISABLE_JIT, unusual Numba): say so
