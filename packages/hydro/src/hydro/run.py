@@ -90,7 +90,7 @@ def _announce_compilation(scene: Scene) -> None:
     from hydro.solver.build import needs_multi_material
     from hydro.solver.kernel_cache import compile_note
 
-    note = compile_note(needs_multi_material(scene))
+    note = compile_note(needs_multi_material(scene), threaded=scene.solver.threads > 1)
     if note is not None:
         print(note, file=sys.stderr, flush=True)
 

@@ -13,6 +13,10 @@ from __future__ import annotations
 #: x86_64, Numba 0.68; `packages/hydro/benchmarks/bench_solver.py` measures it): the first
 #: flyer-plate run (multi-material, porosity, strength) and the first shock tube (one material).
 COMPILE_SECONDS = {"multi": 80, "single": 30}
+#: The threaded variants (`hydro.solver.threads`) take about this much longer to compile
+#: (bench_compile.py: 155 against 92 CPU s for the flyer plate's kernels, the whole kernel set
+#: compiled parallel, in one sitting).
+THREADED_FACTOR = 1.7
 
 
 def _single_kernels() -> list:
@@ -30,27 +34,31 @@ def _multi_kernels() -> list:
     return [pdv_mixed, mix_cells, reconstruct, material_fluxes_r, material_update]
 
 
-def _cached(kernel) -> bool:
+def _cached(kernel, threaded: bool = False) -> bool:
     """True if Numba's cache holds a compiled version of `kernel` for its current source (a
-    row kernel: its serial variant, the one a default run compiles)."""
+    row kernel: the variant a run on one thread, or on several, compiles)."""
     from hydro.solver.threads import RowKernel
 
     if isinstance(kernel, RowKernel):
-        kernel = kernel.serial
+        kernel = kernel.variant(threaded)
     try:
         return bool(kernel._cache._cache_file._load_index())
     except (AttributeError, OSError):  # no cache (NUMBA_DISABLE_JIT, unusual Numba): say so
         return False
 
 
-def kernels_cached(multi: bool) -> bool:
-    """Whether the kernels of the multi-material (or single-material) step are cached."""
-    return all(_cached(k) for k in (_multi_kernels() if multi else _single_kernels()))
+def kernels_cached(multi: bool, threaded: bool = False) -> bool:
+    """Whether the kernels of the multi-material (or single-material) step are cached, in the
+    variant of a one-thread run or (`threaded`) of a run on several threads."""
+    return all(_cached(k, threaded) for k in (_multi_kernels() if multi else _single_kernels()))
 
 
-def compile_note(multi: bool) -> str | None:
+def compile_note(multi: bool, threaded: bool = False) -> str | None:
     """The line to print before a run whose kernels must compile first, else None."""
-    if kernels_cached(multi):
+    if kernels_cached(multi, threaded):
         return None
     seconds = COMPILE_SECONDS["multi" if multi else "single"]
+    if threaded:
+        return (f"compiling the threaded solver kernels, first run on several threads only, "
+                f"~{THREADED_FACTOR * seconds:.0f} s")
     return f"compiling solver kernels, first run only, ~{seconds} s"
