@@ -83,11 +83,13 @@ report:
   scale_note: every stage resumable; wall times and load beside each stage below
   field_signal: docs/study/field_signal_16x122.json   # workflows/field_signal.py --nr 16 ...
   bound_note: >-
-    the bound's sensitivities come from the solver of this study (16 × 122), which does not
-    yet meet the continuity issue's bound at the high speed: its central differences do not
-    converge with the step for most parameters there (docs/information_limit.md "Result 1"),
-    so every CRB here is indicative (a factor ~2, ~7 for n), and the CRB moves by more than
-    ten times from one point of the box to another (the range column)
+    the bound's sensitivities come from this study's solver at 16 × 122, which meets the
+    continuity bound there (81 / 81 / 80 of 81 cases at 4 / 8 / 12 µs); at the high speed the
+    central differences of rho0, rho_p, cs, gamma0 and ce still move by 16-96 % between steps
+    of 1e-2 to 1e-5 box widths (a piecewise-smooth map whose kinks lie closer than 1e-4 box
+    widths), so their CRBs hold to a factor ~2-3, those of s, ps, pe and n (converged) to a
+    few per cent (docs/information_limit_rerun.md); the CRB also moves by several times from
+    one point of the box to another (the range column)
   differences:
     - "grid 16 × 122 (0.1 cm cells) instead of 64 × 488: fronts span fewer cells, so the
       parameters that move them by little (cs, s, n) are harder to see than in the paper"
