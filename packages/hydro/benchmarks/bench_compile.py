@@ -8,8 +8,8 @@ import hydro and run the built-in flyer plate on 8 × 61 to its end (multi-mater
 strength, tension cutoffs: every kernel of that path), then the same in a second interpreter
 with the cache now filled; then the single-material Sod tube the same way. Wall and CPU
 seconds of each child. `--baseline SRC` (the `packages/hydro/src` folder of another checkout,
-e.g. a worktree of an earlier commit) measures that code too, in the same sitting, with
-`PYTHONPATH` pointing at it.
+e.g. a worktree of an earlier commit; default: `HYDRO_BENCH_BASELINE`) measures that code too,
+in the same sitting, with `PYTHONPATH` pointing at it.
 """
 
 from __future__ import annotations
@@ -58,8 +58,11 @@ def measure(src: str | None) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--baseline", action="append", default=[], metavar="SRC")
+    parser.add_argument("--baseline", action="append", default=[], metavar="SRC",
+                        help="repeatable; default: $HYDRO_BENCH_BASELINE if set")
     args = parser.parse_args()
+    if not args.baseline and os.environ.get("HYDRO_BENCH_BASELINE"):
+        args.baseline = [os.environ["HYDRO_BENCH_BASELINE"]]
     trees = [("this checkout", None)] + [(f"baseline `{s}`", s) for s in args.baseline]
     load = os.getloadavg()[0]
     results = [(name, measure(src)) for name, src in trees]

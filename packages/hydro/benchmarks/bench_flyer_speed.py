@@ -2,7 +2,8 @@
 
 Run as `python packages/hydro/benchmarks/bench_flyer_speed.py [--baseline SRC]`; prints one
 markdown section. `--baseline SRC` (the `packages/hydro/src` folder of another checkout, e.g. a
-worktree of the commit a speed change started from) times that code's run too, in the same
+worktree of the commit a speed change started from; default: the environment variable
+`HYDRO_BENCH_BASELINE`, so `nox -s bench` can pass it) times that code's run too, in the same
 sitting, and gives the ratio of the walls.
 
 In a child interpreter (one Numba thread): import hydro, run the scene once on 8 × 61 so every
@@ -107,7 +108,8 @@ def measure(src: str | None = None) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--baseline", default=None, metavar="SRC")
+    parser.add_argument("--baseline", default=os.environ.get("HYDRO_BENCH_BASELINE"),
+                        metavar="SRC", help="default: $HYDRO_BENCH_BASELINE")
     args = parser.parse_args()
     base = measure(args.baseline) if args.baseline else None
     m = measure()
