@@ -7,8 +7,8 @@
 #   training    D2P ~1,100 samples/s at 16 × 122 (in memory, two threads), R2P ~680
 #               -> 4,000 training samples × 60 epochs: six D2P ≈ 24 min, two R2P ≈ 12 min;
 #   evaluation  ~17 ms per test case (1,000 posterior samples): 1.3 min for the eight.
-# The reconstruct and mismatch stages add about 45 min; the three estimators 1.5-2 h (one
-# took 39 min for its 20 epochs on a loaded machine).
+# The reconstruct and mismatch stages add about 35 min; the three estimators 82 min with the
+# noise bank (σ-VAE 36, per-parameter σ-VAE 27, flow 19 min for 20 epochs, load 2-3).
 # 32 × 244 (1.2–1.4 s per run, four times the training cost per sample) does not fit.
 name: study
 label: the paper's study in pattern (16 × 122 grid, 5,000 vectors, 60 epochs)
