@@ -56,6 +56,16 @@ def measure(src: str | None) -> dict:
     return out
 
 
+def describe(src: str) -> str:
+    """`src` and the commit of the checkout it lies in (git), for the table's label."""
+    try:
+        commit = subprocess.run(["git", "-C", src, "rev-parse", "--short", "HEAD"],
+                                capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return f"`{src}`"
+    return f"`{src}` (commit {commit})"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--baseline", action="append", default=[], metavar="SRC",
@@ -63,7 +73,7 @@ def main() -> None:
     args = parser.parse_args()
     if not args.baseline and os.environ.get("HYDRO_BENCH_BASELINE"):
         args.baseline = [os.environ["HYDRO_BENCH_BASELINE"]]
-    trees = [("this checkout", None)] + [(f"baseline `{s}`", s) for s in args.baseline]
+    trees = [("this checkout", None)] + [(f"baseline {describe(s)}", s) for s in args.baseline]
     load = os.getloadavg()[0]
     results = [(name, measure(src)) for name, src in trees]
     print("## Hydro: compiling the kernels on a fresh checkout\n")

@@ -48,7 +48,11 @@ del ds
 
 # ---- profile: wrap every compiled kernel the solver modules hold -------------------------
 from numba.core.registry import CPUDispatcher
-from hydro.solver.threads import RowKernel
+try:  # a baseline tree from before the row kernels has none
+    from hydro.solver.threads import RowKernel
+    kernel_types = (CPUDispatcher, RowKernel)
+except ImportError:
+    kernel_types = (CPUDispatcher,)
 totals, counts = {}, {}
 
 def timed(name, kernel):
@@ -65,7 +69,7 @@ for modname, module in list(sys.modules.items()):
     if not modname.startswith("hydro.solver") or module is None:
         continue
     for attr, value in list(vars(module).items()):
-        if isinstance(value, (CPUDispatcher, RowKernel)):
+        if isinstance(value, kernel_types):
             name = value.py_func.__name__
             if id(value) not in wrapped:
                 wrapped[id(value)] = timed(name, value)
@@ -106,6 +110,16 @@ def measure(src: str | None = None) -> dict:
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
+def describe(src: str) -> str:
+    """`src` and the commit of the checkout it lies in (git), for the table's label."""
+    try:
+        commit = subprocess.run(["git", "-C", src, "rev-parse", "--short", "HEAD"],
+                                capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return f"`{src}`"
+    return f"`{src}` (commit {commit})"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--baseline", default=os.environ.get("HYDRO_BENCH_BASELINE"),
@@ -132,7 +146,8 @@ def main() -> None:
     print(f"| peak memory above imports | {m['delta_mb']:.0f} MB "
           f"(interpreter {m['base_mb']:.0f} MB) | < {MEMORY_MB:g} MB: {mem} |")
     if base is not None:
-        print(f"| baseline `{args.baseline}`: wall, steps, ms per step | {base['wall']:.1f} s, "
+        print(f"| baseline {describe(args.baseline)}: wall, steps, ms per step | "
+              f"{base['wall']:.1f} s, "
               f"{base['steps']}, {base['wall'] / base['steps'] * 1e3:.1f} | |")
         print(f"| this checkout / baseline, wall | {m['wall'] / base['wall']:.2f} | "
               "≤ 0.45 (the speed issue) |")
