@@ -21,6 +21,8 @@ import subprocess
 import sys
 import tempfile
 
+from baseline import describe
+
 CHILD = r"""
 import json, resource, time
 t = time.perf_counter()
@@ -54,16 +56,6 @@ def measure(src: str | None) -> dict:
         with tempfile.TemporaryDirectory() as cache:
             out[case] = {"cold": first_run(case, cache, src), "warm": first_run(case, cache, src)}
     return out
-
-
-def describe(src: str) -> str:
-    """`src` and the commit of the checkout it lies in (git), for the table's label."""
-    try:
-        commit = subprocess.run(["git", "-C", src, "rev-parse", "--short", "HEAD"],
-                                capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return f"`{src}`"
-    return f"`{src}` (commit {commit})"
 
 
 def main() -> None:

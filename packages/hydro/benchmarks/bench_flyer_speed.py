@@ -25,6 +25,8 @@ import os
 import subprocess
 import sys
 
+from baseline import describe
+
 CHILD = r"""
 import json, resource, sys, time
 import numba
@@ -108,16 +110,6 @@ def measure(src: str | None = None) -> dict:
     proc = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True,
                           check=True, env=env)
     return json.loads(proc.stdout.strip().splitlines()[-1])
-
-
-def describe(src: str) -> str:
-    """`src` and the commit of the checkout it lies in (git), for the table's label."""
-    try:
-        commit = subprocess.run(["git", "-C", src, "rev-parse", "--short", "HEAD"],
-                                capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return f"`{src}`"
-    return f"`{src}` (commit {commit})"
 
 
 def main() -> None:
