@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 
 
@@ -13,3 +14,11 @@ def describe(src: str) -> str:
     except (OSError, subprocess.CalledProcessError):
         return f"`{src}`"
     return f"`{src}` (commit {commit})"
+
+
+def environment(src: str | None, **extra: str) -> dict:
+    """This process's environment with `extra`, and `src` first on `PYTHONPATH` if given."""
+    env = {**os.environ, **extra}
+    if src is not None:
+        env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    return env

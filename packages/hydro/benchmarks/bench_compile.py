@@ -21,7 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-from baseline import describe
+from baseline import describe, environment
 
 CHILD = r"""
 import json, resource, time
@@ -42,9 +42,7 @@ print(json.dumps({{"wall": wall, "cpu": use.ru_utime + use.ru_stime, "src": hydr
 
 
 def first_run(case: str, cache: str, src: str | None) -> dict:
-    env = {**os.environ, "NUMBA_CACHE_DIR": cache, "NUMBA_NUM_THREADS": "1"}
-    if src is not None:
-        env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    env = environment(src, NUMBA_CACHE_DIR=cache, NUMBA_NUM_THREADS="1")
     proc = subprocess.run([sys.executable, "-c", CHILD.format(case=case)], env=env, check=True,
                           capture_output=True, text=True)
     return json.loads(proc.stdout.strip().splitlines()[-1])

@@ -25,7 +25,7 @@ import os
 import subprocess
 import sys
 
-from baseline import describe
+from baseline import describe, environment
 
 CHILD = r"""
 import json, resource, sys, time
@@ -104,9 +104,7 @@ TOP = 15  # kernels listed
 
 def measure(src: str | None = None) -> dict:
     """Run the child (on the code under `src` if given) and return its JSON result."""
-    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
-    if src is not None:
-        env["PYTHONPATH"] = src + os.pathsep + env.get("PYTHONPATH", "")
+    env = environment(src, NUMBA_NUM_THREADS="1")
     proc = subprocess.run([sys.executable, "-c", CHILD], capture_output=True, text=True,
                           check=True, env=env)
     return json.loads(proc.stdout.strip().splitlines()[-1])

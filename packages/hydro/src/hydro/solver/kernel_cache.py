@@ -13,9 +13,9 @@ from __future__ import annotations
 #: x86_64, Numba 0.68; `packages/hydro/benchmarks/bench_solver.py` measures it): the first
 #: flyer-plate run (multi-material, porosity, strength) and the first shock tube (one material).
 COMPILE_SECONDS = {"multi": 80, "single": 30}
-#: The threaded variants (`hydro.solver.threads`) take about this much longer to compile
-#: (bench_compile.py: 155 against 92 CPU s for the flyer plate's kernels, the whole kernel set
-#: compiled parallel, in one sitting).
+#: A first run on several threads with an empty cache compiles about this much longer
+#: (bench_compile.py: 155 against 92 CPU s for the flyer plate's kernels with the row kernels
+#: compiled parallel, in one sitting); with the serial kernels already cached, less.
 THREADED_FACTOR = 1.7
 
 

@@ -115,18 +115,14 @@ def using(threads: int) -> Iterator[None]:
         raise ValueError(f"threads = {threads}: between 1 and {available()} (NUMBA_NUM_THREADS) "
                          "on this machine")
     before_flag = _threaded()
-    if threads == 1:
-        _local.threaded = False
-        try:
-            yield
-        finally:
-            _local.threaded = before_flag
-        return
-    before = numba.get_num_threads()
-    numba.set_num_threads(threads)
-    _local.threaded = True
+    before = None
+    if threads > 1:  # one thread: serial variants, the pool is never touched
+        before = numba.get_num_threads()
+        numba.set_num_threads(threads)
+    _local.threaded = threads > 1
     try:
         yield
     finally:
         _local.threaded = before_flag
-        numba.set_num_threads(before)
+        if before is not None:
+            numba.set_num_threads(before)
